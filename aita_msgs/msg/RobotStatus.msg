@@ -1,0 +1,32 @@
+# What a robot broadcasts over the radio every step: its own status, its belief of
+# the demand, and what it remembers of the other robots (DAITA gossip).
+# Work counters are cumulative, never deltas, so merging a packet twice counts nothing twice.
+
+# Simulation step the status refers to.
+uint32 step
+# Sender's robot id.
+uint16 robot_id
+# Sender's current task (Assignment.NO_TASK when none).
+int8 task
+# Sender's AITA state (Assignment constants).
+uint8 state
+# Sender's true pose in the arena (metres, radians), used by the radio for range.
+geometry_msgs/Pose2D pose
+# True while the sender carries a resource (it will not change task).
+bool carrying
+# Resources the sender has delivered so far, per task [foraging, nest processing, cleaning].
+uint32[3] work_done
+# Sender's belief of the demand per task.
+float64[3] demand_belief
+# Allocator-specific values, e.g. PSI's age x; empty for allocators that need none.
+float64[] allocator_data
+# Gossip: ids of the other robots the sender remembers.
+uint16[] known_ids
+# Gossip: last known task of each robot in known_ids.
+int8[] known_tasks
+# Gossip: last known AITA state of each robot in known_ids.
+uint8[] known_states
+# Gossip: cumulative work of each robot in known_ids, three counters per robot, flattened.
+uint32[] known_work
+# Gossip: step at which each robot in known_ids was last heard of (first-hand).
+uint32[] known_heard_step

@@ -1,0 +1,37 @@
+# Everything needed to redraw and analyse the world at one step. Arrays are indexed by
+# robot id (robot_*) or resource id (resource_*); flat arrays keep serialization cheap.
+
+# Resource stages.
+uint8 STAGE_RAW = 0
+uint8 STAGE_DUMPED = 1
+uint8 STAGE_IN_TRANSIT = 2
+uint8 STAGE_PROCESSED = 3
+
+# Simulation step.
+uint32 step
+# Simulation time of the step.
+builtin_interfaces/Time stamp
+# Robot x positions (metres).
+float32[] robot_x
+# Robot y positions (metres).
+float32[] robot_y
+# Robot headings (radians).
+float32[] robot_theta
+# Robot tasks (Assignment task constants).
+int8[] robot_task
+# Robot AITA states (Assignment state constants).
+uint8[] robot_state
+# True where the robot carries a resource.
+bool[] robot_carrying
+# False where the robot has been removed from the arena.
+bool[] robot_active
+# Distance each robot has travelled since the start (metres).
+float32[] robot_distance
+# Task switches of each robot since the start.
+uint32[] robot_switches
+# Resource x positions (metres; carried resources sit on their robot).
+float32[] resource_x
+# Resource y positions (metres).
+float32[] resource_y
+# Resource stages (STAGE_* constants).
+uint8[] resource_stage

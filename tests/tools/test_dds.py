@@ -1,0 +1,124 @@
+"""DDS containment: the environment it sets, domains per run, and a live node's sockets."""
+from __future__ import annotations
+
+import ipaddress
+import os
+import shutil
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+from aita_tools import dds
+
+
+def test_contain_sets_localhost_discovery_and_the_profile() -> None:
+    env: dict[str, str] = {}
+    result = dds.contain(env)
+    assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
+    assert Path(env["FASTRTPS_DEFAULT_PROFILES_FILE"]).is_file()
+    assert int(env["ROS_DOMAIN_ID"]) == result.domain_id
+    assert result.localhost_only
+
+
+def test_profile_disables_builtin_transports_and_whitelists_loopback() -> None:
+    text = dds.PROFILE_FILE.read_text()
+    assert "<useBuiltinTransports>false</useBuiltinTransports>" in text
+    assert "<address>127.0.0.1</address>" in text and "<type>SHM</type>" in text
+    assert "<nanosec>500000000</nanosec>" in text  # announcements every 0.5 s
+
+
+def test_a_domain_set_by_the_user_is_kept() -> None:
+    env = {"ROS_DOMAIN_ID": "77"}
+    assert dds.contain(env).domain_id == 77
+
+
+def test_concurrent_runs_get_distinct_domains() -> None:
+    first, second = dds.contain({}), dds.contain({})
+    assert first.domain_id != second.domain_id
+    first.claim.close()  # type: ignore[union-attr]
+    second.claim.close()  # type: ignore[union-attr]
+
+
+def test_multi_host_opt_out_leaves_discovery_alone() -> None:
+    env = {dds.MULTI_HOST_VARIABLE: "1", "ROS_DOMAIN_ID": "5"}
+    result = dds.contain(env)
+    assert not result.localhost_only
+    assert "ROS_AUTOMATIC_DISCOVERY_RANGE" not in env and "FASTRTPS_DEFAULT_PROFILES_FILE" not in env
+
+
+NODE = textwrap.dedent("""
+    import sys, time
+    import rclpy
+    from std_msgs.msg import String
+    rclpy.init()
+    node = rclpy.create_node("containment_probe")
+    pub = node.create_publisher(String, "probe", 10)
+    sub = node.create_subscription(String, "probe", lambda m: None, 10)
+    print("ready", flush=True)
+    end = time.monotonic() + float(sys.argv[1])
+    while time.monotonic() < end:
+        pub.publish(String(data="x"))
+        rclpy.spin_once(node, timeout_sec=0.1)
+    rclpy.shutdown()
+""")
+
+
+def _socket_inodes(pid: int) -> set[str]:
+    inodes = set()
+    for fd in Path(f"/proc/{pid}/fd").iterdir():
+        try:
+            target = os.readlink(fd)
+        except OSError:
+            continue
+        if target.startswith("socket:["):
+            inodes.add(target[8:-1])
+    return inodes
+
+
+def _udp_bindings(pid: int) -> list[tuple[str, int]]:
+    """(address, port) of every IPv4 UDP socket the process holds, from /proc/net/udp."""
+    inodes = _socket_inodes(pid)
+    bound = []
+    for line in Path(f"/proc/{pid}/net/udp").read_text().splitlines()[1:]:
+        fields = line.split()
+        if fields[9] in inodes:
+            hex_addr, hex_port = fields[1].split(":")
+            address = str(ipaddress.IPv4Address(bytes.fromhex(hex_addr)[::-1]))
+            bound.append((address, int(hex_port, 16)))
+    return bound
+
+
+def test_a_running_node_listens_on_loopback_only() -> None:
+    """Every DDS locator (the domain's well-known ports) is bound to 127.0.0.1.
+
+    Fast DDS also opens ephemeral send-only sockets on 0.0.0.0 and the external address;
+    nothing is ever sent from them, which the strace test below checks.
+    """
+    domain = int(os.environ["ROS_DOMAIN_ID"])
+    process = subprocess.Popen([sys.executable, "-c", NODE, "3"], stdout=subprocess.PIPE, text=True)
+    try:
+        assert process.stdout is not None and process.stdout.readline().strip() == "ready"
+        time.sleep(0.5)
+        bindings = _udp_bindings(process.pid)
+    finally:
+        process.wait(timeout=30)
+    base = 7400 + 250 * domain  # RTPS port mapping: PB + DG * domain
+    locators = [(a, p) for a, p in bindings if base <= p < base + 250]
+    assert locators, bindings
+    assert all(address == "127.0.0.1" for address, _ in locators), bindings
+    assert not [(a, p) for a, p in bindings if a not in ("127.0.0.1", "0.0.0.0") and base <= p < base + 250]
+
+
+@pytest.mark.skipif(shutil.which("strace") is None, reason="strace is not installed")
+def test_every_packet_a_node_sends_goes_to_loopback(tmp_path: Path) -> None:
+    log = tmp_path / "strace.log"
+    subprocess.run(["strace", "-f", "-qq", "-e", "trace=sendto,sendmsg,sendmmsg", "-o", str(log),
+                    sys.executable, "-c", NODE, "2"], check=True, capture_output=True, timeout=60)
+    sends = [line for line in log.read_text().splitlines() if "sin_addr=inet_addr(" in line]
+    assert sends, "the probe node sent no UDP packets at all"
+    destinations = {line.split('sin_addr=inet_addr("')[1].split('"')[0] for line in sends}
+    assert destinations <= {"127.0.0.1"}, destinations

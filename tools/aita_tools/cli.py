@@ -1,0 +1,100 @@
+"""The ``aita`` command: one entry point with a subcommand per job.
+
+Subcommands stay thin: they parse options, then call the module that does the work,
+imported lazily so ``aita --help`` is instant and a ROS-free job never loads rclpy.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Callable, NoReturn, Sequence
+
+from aita_tools.errors import UserError
+
+Handler = Callable[[argparse.Namespace], int]
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line and exit 2, as promised to users."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
+def _not_yet(issue: int) -> Handler:
+    def handler(args: argparse.Namespace) -> int:
+        raise UserError(f"'aita {args.command}' is not available yet (planned in issue {issue})")
+
+    return handler
+
+
+def _smoke(args: argparse.Namespace) -> int:
+    from aita_tools import smoke
+
+    return smoke.main(messages=args.messages, timeout_s=args.timeout)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The full command-line grammar of ``aita``."""
+    parser = _Parser(
+        prog="aita",
+        description="Task allocation in robot swarms: run, record, inspect and compare allocators.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+
+    def add(name: str, help_text: str, handler: Handler) -> argparse.ArgumentParser:
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        p.set_defaults(handler=handler)
+        return p
+
+    run = add("run", "Run one scenario with the ROS 2 node set or the in-process engine.", _not_yet(4))
+    run.add_argument("config", nargs="?", default="configs/default.yaml", help="experiment config (YAML)")
+    run.add_argument("--engine", choices=["ros", "inproc"], default="ros", help="which engine steps the world")
+    run.add_argument("--allocator", help="allocator name (caita, daita, gta, psi, rnd, threshold)")
+    run.add_argument("--robots", type=int, help="number of robots")
+    run.add_argument("--seed", type=int, help="random seed")
+    run.add_argument("--steps", type=int, help="stop after this many steps at most")
+    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a config value")
+    run.add_argument("--out", help="run folder to write")
+
+    add("model", "Cornejo's abstract model: convergence of AITA without an arena.", _not_yet(3))
+    metrics = add("metrics", "Compute the metrics of a recorded run from its bag.", _not_yet(6))
+    metrics.add_argument("bag", help="run folder or bag folder")
+    plot = add("plot", "Draw figures of a run or a sweep.", _not_yet(4))
+    plot.add_argument("target", help="run folder or sweep folder")
+    sweep = add("sweep", "Run an experiment grid (allocators x robots x noise x range x seeds).", _not_yet(6))
+    sweep.add_argument("config", help="sweep config (YAML)")
+    add("bench", "Measure the engines' speed; prints JSON.", _not_yet(4))
+
+    topic = add("topic", "Inspect live topics (like 'ros2 topic').", _not_yet(5))
+    topic.add_argument("action", choices=["list", "info", "echo", "hz"])
+    topic.add_argument("name", nargs="?", help="topic name")
+    node = add("node", "Inspect live nodes (like 'ros2 node').", _not_yet(5))
+    node.add_argument("action", choices=["list"])
+    bag = add("bag", "Inspect, replay or recover a recorded bag (like 'ros2 bag').", _not_yet(5))
+    bag.add_argument("action", choices=["info", "play", "recover"])
+    bag.add_argument("bag", help="bag folder")
+
+    smoke = add("smoke", "Start two ROS 2 processes and prove that custom messages and the report service flow.", _smoke)
+    smoke.add_argument("--messages", type=int, default=20, help="status messages to exchange")
+    smoke.add_argument("--timeout", type=float, default=30.0, help="give up after this many seconds")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``aita`` console script."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.handler(args) or 0)
+    except UserError as error:
+        print(f"aita {args.command}: error: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"aita {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

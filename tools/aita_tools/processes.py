@@ -1,0 +1,41 @@
+"""Child processes that die with their parent and are stopped by PID, never by name."""
+from __future__ import annotations
+
+import ctypes
+import os
+import signal
+import subprocess
+import sys
+from typing import Mapping, Sequence
+
+_PR_SET_PDEATHSIG = 1
+
+
+def _die_with_parent() -> None:
+    # Runs in the child between fork and exec: the kernel sends SIGTERM when the parent dies.
+    libc = ctypes.CDLL(None, use_errno=True)
+    libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
+
+
+def spawn_python(args: Sequence[str], env: Mapping[str, str] | None = None, **popen: object) -> subprocess.Popen[bytes]:
+    """Start ``python ARGS`` with this venv's interpreter as a child that dies with us."""
+    return subprocess.Popen(  # type: ignore[call-overload]
+        [sys.executable, *args],
+        env=dict(os.environ if env is None else env),
+        preexec_fn=_die_with_parent,
+        **popen,
+    )
+
+
+def stop(process: subprocess.Popen[bytes], timeout_s: float = 5.0) -> int:
+    """Stop one child by PID: SIGINT, then SIGTERM, then SIGKILL; returns its exit code."""
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        if process.poll() is not None:
+            return process.returncode
+        process.send_signal(sig)
+        try:
+            return process.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            continue
+    process.kill()
+    return process.wait()
