@@ -34,6 +34,12 @@ def _smoke(args: argparse.Namespace) -> int:
     return smoke.main(messages=args.messages, timeout_s=args.timeout)
 
 
+def _model(args: argparse.Namespace) -> int:
+    from aita_tools import model_command
+
+    return model_command.main(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The full command-line grammar of ``aita``."""
     parser = _Parser(
@@ -58,7 +64,10 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a config value")
     run.add_argument("--out", help="run folder to write")
 
-    add("model", "Cornejo's abstract model: convergence of AITA without an arena.", _not_yet(3))
+    model = add("model", "Cornejo's abstract model: convergence of AITA without an arena.", _model)
+    from aita_tools import model_command
+
+    model_command.add_arguments(model)
     metrics = add("metrics", "Compute the metrics of a recorded run from its bag.", _not_yet(6))
     metrics.add_argument("bag", help="run folder or bag folder")
     plot = add("plot", "Draw figures of a run or a sweep.", _not_yet(4))

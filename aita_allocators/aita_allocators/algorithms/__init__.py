@@ -1,0 +1,41 @@
+"""One module per allocator. Each defines an :class:`~aita_allocators.core.interface.Allocator`
+subclass with a ``name``; :func:`available` finds them all, so adding an allocator means
+adding a module here and a section in the config, and touches no packaging file."""
+from __future__ import annotations
+
+import importlib
+import pkgutil
+from typing import Any, Mapping
+
+from aita_allocators.core.interface import Allocator, Context
+from aita_allocators.core.typed_config import ConfigError, build
+
+
+def available() -> dict[str, type[Allocator[Any]]]:
+    """Every allocator class of this package, by name."""
+    found: dict[str, type[Allocator[Any]]] = {}
+    for info in pkgutil.iter_modules(__path__):
+        module = importlib.import_module(f"{__name__}.{info.name}")
+        for value in vars(module).values():
+            if (isinstance(value, type) and issubclass(value, Allocator) and value is not Allocator
+                    and "name" in vars(value) and value.__module__ == module.__name__):
+                found[value.name] = value
+    return found
+
+
+def make_params(name: str, section: Mapping[str, Any], aita: Mapping[str, Any] | None = None) -> object:
+    """The parameter dataclass of allocator ``name`` from its config section; allocators built
+    on AITA also get the shared ``aita`` section."""
+    classes = available()
+    if name not in classes:
+        raise ConfigError("allocator", f"unknown allocator {name!r} (known: {', '.join(sorted(classes))})")
+    params_cls = classes[name].Params
+    data = dict(section)
+    if "aita" in getattr(params_cls, "__dataclass_fields__", {}) and aita is not None:
+        data["aita"] = aita
+    return build(params_cls, data, f"allocators.{name}")
+
+
+def create(name: str, params: object, context: Context) -> Allocator[Any]:
+    """An allocator instance for one run."""
+    return available()[name](params, context)

@@ -1,0 +1,170 @@
+"""PSI: improved partitioning social inhibition (Zahadat and Schmickl, Adaptive Behavior 2016).
+
+Each robot has an "age" ``x`` in ``[x_min, x_max]``, cut into one equal interval per task;
+its task is the interval holding ``x``. It remembers the nearest neighbour values below and
+above (``x_low``, ``x_high``). A neighbour's value from another task is first mapped across
+the boundary between the two intervals, its distance scaled by demand(neighbour's task) /
+demand(own task), so a neighbour in a more demanded task looks farther away. Each step the
+robot moves ``delta`` away from the nearer bound (a gap reaching ``x_min``/``x_max`` counts
+double; equal gaps: a random move in [-delta, delta]), and the bounds relax by ``phi``
+(forgetting). Robots thus spread so that each task gets a share of the swarm proportional to
+its demand. Demands are mapped to 1..``demand_levels`` as the thesis did:
+``ceil(d / max(d) * levels)``, and 1 where d <= 1. A carrying robot neither moves nor switches.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from aita_allocators.core.interface import Allocator, Decision, Observation, Packets
+from aita_allocators.core.memory import Memory
+from aita_allocators.core.random import Stream
+from aita_allocators.core.simple_states import decision_for, state_of
+from aita_allocators.core.typed_config import require, sub
+from aita_allocators.core.vocabulary import N_TASKS
+
+
+@dataclass(frozen=True)
+class PsiPreset:
+    """One set of PSI constants."""
+
+    delta: float
+    phi: float
+    x_min: float
+    x_max: float
+
+    def validate(self, prefix: str) -> None:
+        require(self.x_max > self.x_min, sub(prefix, "x_max"), "must be > x_min")
+        require(self.delta > 0, sub(prefix, "delta"), "must be > 0")
+        require(self.phi >= 0, sub(prefix, "phi"), "must be >= 0")
+
+
+@dataclass(frozen=True)
+class PsiParams:
+    """Which preset runs, both presets, and the demand mapping."""
+
+    preset: Literal["author", "thesis"]
+    author: PsiPreset
+    thesis: PsiPreset
+    demand_levels: int
+
+    def validate(self, prefix: str) -> None:
+        require(self.demand_levels >= 1, sub(prefix, "demand_levels"), "must be >= 1")
+
+    @property
+    def constants(self) -> PsiPreset:
+        """The preset in use."""
+        return self.author if self.preset == "author" else self.thesis
+
+
+def psi_demand(demand: np.ndarray, levels: int) -> np.ndarray:
+    """Map demands ``[..., T]`` to 1..levels: ceil(d / max(d) * levels), 1 where d <= 1."""
+    top = demand.max(axis=-1, keepdims=True)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scaled = np.ceil(np.where(top > 0, demand / top, 0.0) * levels)
+    return np.where(demand <= 1, 1.0, np.clip(scaled, 1, levels))
+
+
+def map_neighbour(x_other: np.ndarray, task_own: np.ndarray, task_other: np.ndarray,
+                  weights: np.ndarray, c: PsiPreset) -> np.ndarray:
+    """Where a neighbour's value lands in the robot's own frame: unchanged inside its own
+    interval; beyond its interval, distances scaled by demand(task) / demand(own task)."""
+    width = (c.x_max - c.x_min) / N_TASKS
+    rows = np.arange(x_other.shape[0])
+    w_own = weights[rows, task_own]
+    # Scaled width of every interval, as seen from the robot's own task.
+    scaled = width * weights / w_own[:, None]
+    lo_own = c.x_min + task_own * width
+    hi_own = lo_own + width
+    lo_other = c.x_min + task_other * width
+    hi_other = lo_other + width
+    between_up = np.zeros_like(x_other)
+    between_down = np.zeros_like(x_other)
+    for t in range(N_TASKS):
+        between_up += np.where((t > task_own) & (t < task_other), scaled[:, t], 0.0)
+        between_down += np.where((t < task_own) & (t > task_other), scaled[:, t], 0.0)
+    ratio = weights[rows, task_other] / w_own
+    above = hi_own + between_up + (x_other - lo_other) * ratio
+    below = lo_own - between_down - (hi_other - x_other) * ratio
+    return np.where(task_other > task_own, above, np.where(task_other < task_own, below, x_other))
+
+
+@dataclass
+class PsiState:
+    """Age, neighbour bounds, and the shared-belief memory (for the demands)."""
+
+    x: np.ndarray
+    x_low: np.ndarray
+    x_high: np.ndarray
+    memory: Memory
+
+
+class Psi(Allocator[PsiState]):
+    """Partitioning social inhibition."""
+
+    name = "psi"
+    Params = PsiParams
+    data_width = 1
+
+    @property
+    def _c(self) -> PsiPreset:
+        return self.params.constants  # type: ignore[attr-defined]
+
+    def task_of(self, x: np.ndarray) -> np.ndarray:
+        """The interval (task) holding each age."""
+        c = self._c
+        width = (c.x_max - c.x_min) / N_TASKS
+        return np.clip(((x - c.x_min) // width).astype(np.int64), 0, N_TASKS - 1).astype(np.int8)
+
+    def initial_state(self, robot_ids: np.ndarray) -> PsiState:
+        """Ages uniform over the range (keyed by robot), bounds open."""
+        ids = np.asarray(robot_ids, np.int64)
+        c = self._c
+        x = c.x_min + (c.x_max - c.x_min) * self.rng.uniform(Stream.PSI_INIT, ids, 0)[:, 0]
+        batch = ids.shape[0]
+        return PsiState(x, np.full(batch, c.x_min), np.full(batch, c.x_max), Memory.initial(ids, self.context.roster))
+
+    def step(self, state: PsiState, obs: Observation) -> tuple[PsiState, Decision]:
+        """Hear, tighten, move, forget; the task follows the age (memory updated in place)."""
+        params: PsiParams = self.params  # type: ignore[assignment]
+        c = self._c
+        memory = state.memory
+        memory.merge(obs.inbox)
+        task_now = self.task_of(state.x)
+        memory.note_self(obs.step, task_now, state_of(task_now), obs.work_done)
+        demand = memory.demand(obs.step, self.context.demand)
+        weights = psi_demand(demand, params.demand_levels)
+        free = ~obs.carrying & obs.active
+        x, x_low, x_high = state.x.copy(), state.x_low.copy(), state.x_high.copy()
+
+        heard = np.flatnonzero((obs.inbox.packet >= 0) & free)
+        if heard.size:
+            src = obs.inbox.packet[heard]
+            packets = obs.inbox.packets
+            x_other = packets.data[src, 0]
+            task_other = packets.task[src, packets.sender[src]].astype(np.int64)
+            task_other = np.where(task_other < 0, self.task_of(x_other), task_other)
+            mapped = map_neighbour(x_other, task_now[heard].astype(np.int64), task_other, weights[heard], c)
+            mine = x[heard]
+            lower = (mapped <= mine) & (mapped > x_low[heard])
+            upper = (mapped > mine) & (mapped < x_high[heard])
+            x_low[heard] = np.where(lower, mapped, x_low[heard])
+            x_high[heard] = np.where(upper, mapped, x_high[heard])
+
+        gap_low = (x - x_low) * np.where(x_low <= c.x_min, 2.0, 1.0)
+        gap_high = (x_high - x) * np.where(x_high >= c.x_max, 2.0, 1.0)
+        jitter = (2.0 * self.rng.uniform(Stream.PSI_MOVE, obs.robot_ids, obs.step)[:, 0] - 1.0) * c.delta
+        move = np.where(gap_low < gap_high, c.delta, np.where(gap_high < gap_low, -c.delta, jitter))
+        x = np.where(free, np.clip(x + move, c.x_min, c.x_max), x)
+        x_low = np.where(free, np.maximum(x_low - c.phi, c.x_min), x_low)
+        x_high = np.where(free, np.minimum(x_high + c.phi, c.x_max), x_high)
+
+        task = np.where(free, self.task_of(x), task_now).astype(np.int8)
+        memory.note_self(obs.step, task, state_of(task), obs.work_done)
+        return PsiState(x, x_low, x_high, memory), decision_for(task, demand)
+
+    def packets(self, state: PsiState) -> Packets:
+        """The memory (for the demands) and each robot's age."""
+        return state.memory.packets(state.x[:, None])

@@ -1,0 +1,1 @@
+"""The shared, ROS-free core of every allocator."""

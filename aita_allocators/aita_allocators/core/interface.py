@@ -1,0 +1,147 @@
+"""The one interface every allocator implements, and the data that crosses it.
+
+An allocator hosts a batch of robots (one in a ROS robot node, all of them in the
+in-process engine). Each step it turns (its state, the batch's :class:`Observation`) into
+(its new state, a :class:`Decision`), and says what the batch broadcasts
+(:class:`Packets`). Random draws come from the :class:`CounterRandom` given at construction,
+keyed by robot and step, so a robot's run does not depend on which batch it is in.
+Observations are plain arrays, never ROS messages.
+"""
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import ClassVar, Generic, TypeVar
+
+import numpy as np
+
+from aita_allocators.core.demand import DemandParams
+from aita_allocators.core.random import CounterRandom
+from aita_allocators.core.vocabulary import N_TASKS
+
+
+@dataclass
+class Packets:
+    """Broadcasts of a batch of senders: each sender's memory table (DAITA-style gossip) and
+    its allocator-specific values. Row ``i`` is sender ``sender[i]``; the tables are indexed
+    by robot id over the whole roster."""
+
+    sender: np.ndarray  # int [P]
+    task: np.ndarray  # int8 [P, N]
+    state: np.ndarray  # int8 [P, N]
+    work: np.ndarray  # uint32 [P, N, 3]
+    heard: np.ndarray  # int64 [P, N], step at which each entry was heard first-hand, -1 never
+    data: np.ndarray  # float64 [P, K], allocator-specific (PSI: age x)
+
+    @classmethod
+    def empty(cls, roster: int, data_width: int = 0) -> "Packets":
+        """No packets at all."""
+        return cls(sender=np.zeros(0, np.int64), task=np.zeros((0, roster), np.int8),
+                   state=np.zeros((0, roster), np.int8), work=np.zeros((0, roster, N_TASKS), np.uint32),
+                   heard=np.zeros((0, roster), np.int64), data=np.zeros((0, data_width)))
+
+    def __len__(self) -> int:
+        return int(self.sender.shape[0])
+
+
+@dataclass
+class Inbox:
+    """What the radio delivered to each robot of a batch: at most one packet per robot."""
+
+    packet: np.ndarray  # int [B], row in ``packets`` or -1 when nothing arrived
+    packets: Packets
+
+    @classmethod
+    def nothing(cls, robots: int, roster: int, data_width: int = 0) -> "Inbox":
+        """An inbox where nothing arrived."""
+        return cls(packet=np.full(robots, -1, np.int64), packets=Packets.empty(roster, data_width))
+
+
+@dataclass
+class NestReply:
+    """CAITA: the nest's answers to last step's reports, per robot of the batch."""
+
+    delivered: np.ndarray  # bool [B]
+    task: np.ndarray  # int8 [B]
+    state: np.ndarray  # int8 [B]
+    potential: np.ndarray  # int16 [B, 3]
+
+    @classmethod
+    def nothing(cls, robots: int) -> "NestReply":
+        """No reply arrived for anyone."""
+        return cls(delivered=np.zeros(robots, bool), task=np.zeros(robots, np.int8),
+                   state=np.zeros(robots, np.int8), potential=np.zeros((robots, N_TASKS), np.int16))
+
+
+@dataclass
+class Observation:
+    """What each robot of a batch knows at the start of a step."""
+
+    step: int
+    robot_ids: np.ndarray  # int [B]
+    carrying: np.ndarray  # bool [B]
+    in_dump: np.ndarray  # bool [B], inside the dump ("home") area
+    work_done: np.ndarray  # uint32 [B, 3], own cumulative deliveries per task
+    inbox: Inbox
+    reply: NestReply
+    active: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))  # bool [B], in the arena
+
+    def __post_init__(self) -> None:
+        if self.active.shape[0] != self.robot_ids.shape[0]:
+            self.active = np.ones(self.robot_ids.shape[0], bool)
+
+
+@dataclass
+class Decision:
+    """What each robot of a batch does this step."""
+
+    task: np.ndarray  # int8 [B], NO_TASK when idle
+    state: np.ndarray  # int8 [B], AITA state (non-AITA allocators: CORE_WORKER working, RESTING idle)
+    potential: np.ndarray  # int16 [B, 3], AITA potentials (zeros for others)
+    go_home: np.ndarray  # bool [B], walk to the dump area (CAITA: to report)
+    report: np.ndarray  # bool [B], CAITA: send a report to the nest now
+    demand_belief: np.ndarray  # float64 [B, 3], NaN where the allocator has no belief
+
+
+S = TypeVar("S")
+
+
+class Allocator(ABC, Generic[S]):
+    """Base class of every allocator. Subclasses set ``name`` (the config's word for them)
+    and ``Params`` (their parameter dataclass, built from the config section ``name``)."""
+
+    name: ClassVar[str]
+    Params: ClassVar[type]
+    #: Columns of allocator-specific data in each broadcast.
+    data_width: ClassVar[int] = 0
+    #: True for allocators that broadcast (and so use the radio) every step.
+    broadcasts: ClassVar[bool] = True
+
+    def __init__(self, params: object, context: "Context") -> None:
+        self.params = params
+        self.context = context
+        self.rng = context.rng
+
+    @abstractmethod
+    def initial_state(self, robot_ids: np.ndarray) -> S:
+        """The state of a batch of robots at step 0."""
+
+    @abstractmethod
+    def step(self, state: S, obs: Observation) -> tuple[S, Decision]:
+        """One step for the batch: the new state and what the robots do."""
+
+    @abstractmethod
+    def packets(self, state: S) -> Packets:
+        """What the batch broadcasts after its step (empty for allocators that do not talk)."""
+
+
+@dataclass(frozen=True)
+class Context:
+    """What every allocator of a run shares: the roster size, the demand schedule, how long
+    silence means gone, and the run's one seeded generator."""
+
+    roster: int
+    demand: DemandParams
+    gone_after: int
+    rng: CounterRandom
+

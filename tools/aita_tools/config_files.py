@@ -1,0 +1,69 @@
+"""Reading config files: YAML with ``extends:`` (a base file merged underneath), and
+``--set key=value`` overrides. Validation into typed dataclasses happens elsewhere; this
+module only makes the mapping, and names the file or key in every error."""
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Any, Iterable
+
+import yaml
+
+from aita_tools.errors import UserError
+
+
+def _merge(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
+    out = copy.deepcopy(base)
+    for key, value in top.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def load(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict[str, Any]:
+    """The mapping of a config file, with its ``extends:`` chain merged in."""
+    path = Path(path)
+    if not path.is_file():
+        raise UserError(f"config file not found: {path}")
+    resolved = path.resolve()
+    if resolved in _seen:
+        raise UserError(f"{path}: extends itself (through {' -> '.join(str(p) for p in _seen)})")
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as error:
+        raise UserError(f"{path}: not valid YAML: {error}".replace("\n", " ")) from None
+    if not isinstance(data, dict):
+        raise UserError(f"{path}: must be a mapping of keys to values")
+    base_name = data.pop("extends", None)
+    if base_name is None:
+        return data
+    if not isinstance(base_name, str):
+        raise UserError(f"{path}: extends: must be a file name")
+    base = load(path.parent / base_name, _seen + (resolved,))
+    return _merge(base, data)
+
+
+def apply_overrides(data: dict[str, Any], overrides: Iterable[str]) -> dict[str, Any]:
+    """A copy of ``data`` with each ``dotted.key=value`` applied; values are YAML
+    (``--set aita.p_join=0.25``, ``--set model.robots=[10,20]``). The key must exist."""
+    out = copy.deepcopy(data)
+    for item in overrides:
+        key, sep, text = item.partition("=")
+        if not sep or not key:
+            raise UserError(f"--set {item!r}: expected KEY=VALUE")
+        try:
+            value = yaml.safe_load(text)
+        except yaml.YAMLError:
+            raise UserError(f"--set {key}: value {text!r} is not valid YAML") from None
+        node: Any = out
+        parts = key.split(".")
+        for depth, part in enumerate(parts[:-1]):
+            if not isinstance(node, dict) or part not in node:
+                raise UserError(f"--set {key}: unknown key {'.'.join(parts[:depth + 1])!r}")
+            node = node[part]
+        if not isinstance(node, dict) or parts[-1] not in node:
+            raise UserError(f"--set {key}: unknown key {key!r}")
+        node[parts[-1]] = value
+    return out

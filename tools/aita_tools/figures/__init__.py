@@ -1,0 +1,1 @@
+"""Figures; matplotlib is imported here only, with the non-interactive Agg backend."""
