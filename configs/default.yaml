@@ -29,7 +29,9 @@ allocators:
     report_period: 600
     # Minimum steps between two reports of a robot staying in the dump area.
     report_interval: 5
-  daita: {}
+  daita:
+    # Steps between two AITA rounds of a robot (gossip needs a few steps to spread news).
+    round_period: 10
   rnd:
     # A free robot draws a new uniformly random task every this many steps (thesis: 600).
     period: 600

@@ -11,13 +11,21 @@ import numpy as np
 from aita_allocators.core.aita import AitaParams, AitaState, aita_step
 from aita_allocators.core.interface import Allocator, Decision, Observation, Packets
 from aita_allocators.core.memory import Memory
+from aita_allocators.core.typed_config import require, sub
 
 
 @dataclass(frozen=True)
 class DaitaParams:
-    """DAITA adds nothing to AITA's knobs; the radio and ``gone_after`` are run settings."""
+    """AITA's knobs, and how often a robot runs its round."""
 
     aita: AitaParams
+    # Steps between two AITA rounds. Gossip needs a few steps to spread a change through the
+    # swarm (one packet per robot per step); rounds faster than that act on stale supply and
+    # the swarm overshoots back and forth.
+    round_period: int
+
+    def validate(self, prefix: str) -> None:
+        require(self.round_period >= 1, sub(prefix, "round_period"), "must be >= 1 step")
 
 
 @dataclass
@@ -47,8 +55,9 @@ class Daita(Allocator[DaitaState]):
         memory.note_self(obs.step, state.aita.task, state.aita.state, obs.work_done)
         demand = memory.demand(obs.step, self.context.demand)
         supply = memory.supply(obs.step, self.context.gone_after)
-        free = ~obs.carrying & obs.active
-        new = aita_step(state.aita, demand - supply, obs.robot_ids, obs.step, self.rng, self.params.aita, free)
+        params: DaitaParams = self.params  # type: ignore[assignment]
+        free = ~obs.carrying & obs.active & (obs.step % params.round_period == 0)
+        new = aita_step(state.aita, demand - supply, obs.robot_ids, obs.step, self.rng, params.aita, free)
         memory.note_self(obs.step, new.task, new.state, obs.work_done)
         batch = obs.robot_ids.shape[0]
         decision = Decision(task=new.task, state=new.state, potential=new.potential,

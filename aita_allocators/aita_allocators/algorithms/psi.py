@@ -131,6 +131,12 @@ class Psi(Allocator[PsiState]):
         params: PsiParams = self.params  # type: ignore[assignment]
         c = self._c
         memory = state.memory
+        # Read the neighbours' values before merging: the packets may be views of memory.
+        packets = obs.inbox.packets
+        has_packet = obs.inbox.packet >= 0
+        src = obs.inbox.packet[has_packet]
+        x_heard = packets.data[src, 0].copy()
+        task_heard = packets.task[src, packets.sender[src]].astype(np.int64)
         memory.merge(obs.inbox)
         task_now = self.task_of(state.x)
         memory.note_self(obs.step, task_now, state_of(task_now), obs.work_done)
@@ -139,13 +145,11 @@ class Psi(Allocator[PsiState]):
         free = ~obs.carrying & obs.active
         x, x_low, x_high = state.x.copy(), state.x_low.copy(), state.x_high.copy()
 
-        heard = np.flatnonzero((obs.inbox.packet >= 0) & free)
+        use = free[has_packet]
+        heard = np.flatnonzero(has_packet)[use]
         if heard.size:
-            src = obs.inbox.packet[heard]
-            packets = obs.inbox.packets
-            x_other = packets.data[src, 0]
-            task_other = packets.task[src, packets.sender[src]].astype(np.int64)
-            task_other = np.where(task_other < 0, self.task_of(x_other), task_other)
+            x_other = x_heard[use]
+            task_other = np.where(task_heard[use] < 0, self.task_of(x_other), task_heard[use])
             mapped = map_neighbour(x_other, task_now[heard].astype(np.int64), task_other, weights[heard], c)
             mine = x[heard]
             lower = (mapped <= mine) & (mapped > x_low[heard])

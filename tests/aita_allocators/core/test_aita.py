@@ -1,0 +1,149 @@
+"""AITA transitions, one by one, and invariants under random feedback (hypothesis)."""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from aita_allocators.core.aita import AitaState, aita_round, aita_step
+from aita_allocators.core.random import CounterRandom
+from aita_allocators.core.vocabulary import NO_TASK, State
+
+LACK = np.array([[True, True, True]])
+OVER = np.array([[False, False, False]])
+NEVER, ALWAYS = np.array([0.99]), np.array([0.0])
+
+
+def one(state: State, task: int = NO_TASK, rho=(0, 0, 0)) -> AitaState:
+    return AitaState(np.array([state], np.int8), np.array([task], np.int8), np.array([rho], np.int16))
+
+
+def round_(s: AitaState, lack, params, join=NEVER, choice=np.array([0.0]), reserve=NEVER) -> AitaState:
+    return aita_round(s, np.asarray(lack), join, choice, reserve, params)
+
+
+def test_a_task_becomes_a_candidate_on_exactly_the_third_consecutive_lack(aita_params) -> None:
+    s = one(State.RESTING)
+    lack_first = np.array([[True, False, False]])
+    for expected in (1, 2, 3):
+        s = round_(s, lack_first, aita_params)
+        assert s.potential[0, 0] == expected
+        assert s.state[0] == State.RESTING  # the join coin never comes up
+    # With the coin up, the robot joins on the round its potential is 3 ...
+    fresh = one(State.RESTING, rho=(2, 0, 0))
+    joined = round_(fresh, lack_first, aita_params, join=ALWAYS)
+    assert joined.state[0] == State.TEMP_WORKER and joined.task[0] == 0
+    # ... and not before.
+    early = round_(one(State.RESTING, rho=(1, 0, 0)), lack_first, aita_params, join=ALWAYS)
+    assert early.state[0] == State.RESTING and early.potential[0, 0] == 2
+
+
+def test_an_unpicked_candidate_stays_a_candidate_while_lack_persists(aita_params) -> None:
+    s = one(State.RESTING, rho=(3, 3, 0))
+    for _ in range(10):
+        s = round_(s, LACK, aita_params)
+        assert s.potential[0, 0] == 3 and s.potential[0, 1] == 3
+    joined = round_(s, LACK, aita_params, join=ALWAYS)
+    assert joined.state[0] == State.TEMP_WORKER
+
+
+def test_potentials_stay_between_0_and_3(aita_params) -> None:
+    s = one(State.RESTING)
+    for _ in range(50):
+        s = round_(s, LACK, aita_params)
+        assert 0 <= s.potential.min() and s.potential.max() <= 3
+
+
+def test_one_overload_resets_the_potential(aita_params) -> None:
+    s = one(State.RESTING, rho=(3, 2, 1))
+    s = round_(s, np.array([[False, True, False]]), aita_params)
+    assert list(s.potential[0]) == [0, 3, 0]
+
+
+def test_joining_resets_every_potential(aita_params) -> None:
+    s = round_(one(State.RESTING, rho=(3, 2, 3)), LACK, aita_params, join=ALWAYS, choice=np.array([0.99]))
+    assert s.state[0] == State.TEMP_WORKER
+    assert s.task[0] == 2  # the last of the candidates {0, 2}
+    assert list(s.potential[0]) == [0, 0, 0]
+
+
+def test_the_candidate_choice_is_uniform_over_candidates(aita_params) -> None:
+    picks = [int(round_(one(State.RESTING, rho=(3, 0, 3)), LACK, aita_params, join=ALWAYS,
+                        choice=np.array([u])).task[0]) for u in (0.0, 0.49, 0.5, 0.99)]
+    assert picks == [0, 0, 2, 2]
+
+
+@pytest.mark.parametrize("start, lack, reserve, expected", [
+    (State.TEMP_WORKER, False, NEVER, State.FIRST_RESERVE),
+    (State.TEMP_WORKER, True, NEVER, State.CORE_WORKER),
+    (State.CORE_WORKER, False, NEVER, State.TEMP_WORKER),
+    (State.CORE_WORKER, True, NEVER, State.CORE_WORKER),
+    (State.FIRST_RESERVE, False, NEVER, State.RESTING),
+    (State.FIRST_RESERVE, True, ALWAYS, State.TEMP_WORKER),
+    (State.FIRST_RESERVE, True, NEVER, State.SECOND_RESERVE),
+    (State.SECOND_RESERVE, False, NEVER, State.RESTING),
+    (State.SECOND_RESERVE, True, NEVER, State.TEMP_WORKER),
+])
+def test_worker_and_reserve_transitions(aita_params, start, lack, reserve, expected) -> None:
+    # Feedback on the robot's own task (1) decides; the other tasks say the opposite.
+    feedback = np.array([[not lack, lack, not lack]])
+    s = round_(one(start, task=1), feedback, aita_params, reserve=reserve)
+    assert s.state[0] == expected
+    assert s.task[0] == (NO_TASK if expected == State.RESTING else 1)
+
+
+def test_the_printed_rule_gets_a_robot_stuck(aita_params) -> None:
+    literal = replace(aita_params, potential_rule="paper_literal")
+    s = round_(one(State.RESTING), LACK, literal)
+    assert list(s.potential[0]) == [3, 3, 3]  # max(0 + 1, 3): a candidate at the first lack
+    s = round_(s, LACK, literal)  # the coin failed once ...
+    assert s.potential.min() == 4
+    stuck = round_(s, LACK, literal, join=ALWAYS)  # ... and now it can never join while lack lasts
+    assert stuck.state[0] == State.RESTING
+
+
+def test_inactive_robots_do_not_change(aita_params) -> None:
+    s = one(State.TEMP_WORKER, task=0)
+    frozen = aita_round(s, OVER, NEVER, NEVER, NEVER, aita_params, active=np.array([False]))
+    assert frozen.state[0] == State.TEMP_WORKER and frozen.task[0] == 0
+
+
+feedback_sequences = st.lists(st.lists(st.booleans(), min_size=3, max_size=3), min_size=1, max_size=60)
+
+
+@settings(max_examples=150, deadline=None)
+@given(feedback_sequences, st.lists(st.booleans(), min_size=60, max_size=60), st.integers(0, 2**31))
+def test_random_feedback_keeps_states_and_potentials_valid(aita_params, sequence, carrying, seed) -> None:
+    rng = CounterRandom(seed)
+    ids = np.arange(4)
+    s = AitaState.initial(4, 3)
+    for step, feedback in enumerate(sequence):
+        carry = np.array([carrying[step]] * 4)
+        before = s.copy()
+        deficit = np.where(np.array([feedback] * 4), 1.0, -1.0)
+        s = aita_step(s, deficit, ids, step, rng, aita_params, active=~carry)
+        assert ((0 <= s.state) & (s.state <= State.CORE_WORKER)).all()
+        assert ((0 <= s.potential) & (s.potential <= 3)).all()
+        assert ((s.task >= NO_TASK) & (s.task <= 2)).all()
+        # Only RESTING robots have no task; every other state remembers one.
+        assert ((s.state == State.RESTING) | (s.task >= 0)).all()
+        if carry[0]:
+            np.testing.assert_array_equal(s.task, before.task)
+            np.testing.assert_array_equal(s.state, before.state)
+
+
+@settings(max_examples=50, deadline=None)
+@given(feedback_sequences, st.integers(0, 2**31))
+def test_same_seed_same_trajectory(aita_params, sequence, seed) -> None:
+    def trajectory() -> list[tuple]:
+        rng, s, out = CounterRandom(seed), AitaState.initial(5, 3), []
+        for step, feedback in enumerate(sequence):
+            deficit = np.where(np.array([feedback] * 5), 1.0, -1.0)
+            s = aita_step(s, deficit, np.arange(5), step, rng, aita_params)
+            out.append((s.state.tobytes(), s.task.tobytes(), s.potential.tobytes()))
+        return out
+
+    assert trajectory() == trajectory()
