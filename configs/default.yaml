@@ -1,5 +1,92 @@
-# The default scenario and the home of every default value of the platform.
+# The default scenario and the home of every default value of the platform: experiment 1
+# (collect, process and clean 150 resources) with 40 robots under DAITA, p_noise 0.3.
 # Other configs `extends:` this file and override what differs. Keys are documented where set.
+
+run:
+  # Allocator, by name: caita, daita, gta, psi, rnd, threshold.
+  allocator: daita
+  robots: 40
+  seed: 0
+  # Hard stop, in steps.
+  max_steps: 30000
+  # Stop once this many resources are fully processed (null: run max_steps).
+  target_processed: 150
+  # Simulated seconds per step.
+  dt: 0.1
+  # Steps without news after which a robot no longer counts as supply (thesis: 2000).
+  gone_after: 2000
+
+demand:
+  # Initial demand per task [foraging, nest processing, cleaning].
+  initial: [50.0, 0.0, 0.0]
+  # Foraging demand grows by `increase` every `period` steps.
+  increase: 5.0
+  period: 500
+
+arena:
+  # A closed box, x in [-width/2, width/2], y in [-height/2, height/2] (metres).
+  width: 10.0
+  height: 7.0
+  # Nest areas are squares of this side, given by their lower-left corners.
+  area_size: 1.4
+  dump: [-2.1, -3.0]
+  transit: [-0.7, -3.0]
+  waste: [3.6, 2.1]
+  # Raw resources placed uniformly in the foraging area at the start.
+  resources: 2000
+  # Multiplies every length above (benchmarks grow the arena with the swarm).
+  scale: 1.0
+
+robot:
+  # Thymio II: disc radius, wheel base (m), top speed (m/s).
+  radius: 0.056
+  wheel_base: 0.095
+  max_speed: 0.2
+  # Proximity sensors' range (m) and whether robots steer away from what they sense.
+  sensor_range: 0.14
+  avoidance: true
+  # Ground sensor: a resource is picked when the robot's centre passes within this distance (m).
+  pickup_radius: 0.05
+  # Steering: turn rate per radian of heading error (1/s); weight of avoidance against the goal.
+  turn_gain: 4.0
+  avoid_gain: 1.5
+  # Wandering: a waypoint is replaced when reached (m) or after this many steps.
+  waypoint_reached: 0.1
+  waypoint_timeout: 400
+
+radio:
+  # Probability that a transmission is lost (experiments: 0.3).
+  p_noise: 0.3
+  # A broadcast reaches only robots within this distance (13 m covers the whole arena).
+  comm_range: 13.0
+  # Packets a robot can receive per step.
+  capacity: 1
+
+workforce:
+  # Robots leave at remove_at (after dropping their load) and come back at return_at:
+  # those working on remove_task (foraging, nest_processing, cleaning), or the first remove_count.
+  remove_at: null
+  return_at: null
+  remove_task: null
+  remove_count: null
+
+faults:
+  # Robots (ids) that break down at fail_at: they stand still and never answer again.
+  fail_at: null
+  fail_robots: []
+
+record:
+  # Steps between two recorded robot statuses, and between two world snapshots.
+  status_every: 10
+  snapshot_every: 50
+
+ros:
+  # Robot allocator nodes per process in the ROS engine.
+  robots_per_process: 20
+  # Seconds the world waits for a robot's assignment before marking it unresponsive.
+  step_timeout_s: 2.0
+  # Seconds to wait for the node graph to come up.
+  startup_timeout_s: 60.0
 
 # AITA, shared by CAITA (the nest runs it), DAITA and the abstract model.
 aita:

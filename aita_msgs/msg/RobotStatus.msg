@@ -18,8 +18,10 @@ bool carrying
 uint32[3] work_done
 # Sender's belief of the demand per task.
 float64[3] demand_belief
-# Allocator-specific values, e.g. PSI's age x; empty for allocators that need none.
-float64[] allocator_data
+# Allocator-specific values, e.g. PSI's age x in the first entry; unused entries are 0.
+# Fixed size on purpose: Fast CDR pads an *empty* float64 sequence to 8 bytes, which other
+# CDR readers (rosbags, mcap) do not expect.
+float64[4] allocator_data
 # Gossip: ids of the other robots the sender remembers.
 uint16[] known_ids
 # Gossip: last known task of each robot in known_ids.

@@ -22,7 +22,7 @@ def _status() -> RobotStatus:
     status.pose.x, status.pose.y, status.pose.theta = 1.5, -2.0, 0.25
     status.work_done = [5, 4, 3]
     status.demand_belief = [50.0, 1.0, 0.5]
-    status.allocator_data = [128.0]
+    status.allocator_data = [128.0, 0.0, 0.0, 0.0]
     status.known_ids = [0, 1]
     status.known_tasks = [0, -1]
     status.known_states = [4, 0]

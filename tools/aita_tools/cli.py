@@ -34,6 +34,33 @@ def _smoke(args: argparse.Namespace) -> int:
     return smoke.main(messages=args.messages, timeout_s=args.timeout)
 
 
+def _run(args: argparse.Namespace) -> int:
+    from aita_tools import run_command
+
+    return run_command.main(args)
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from aita_tools.figures.arena import animation_from_bag, arena_from_bag
+
+    folder = Path(args.target)
+    bag = folder / "bag"
+    if not (bag / "metadata.yaml").is_file():
+        raise UserError(f"{folder}: not a run folder (no bag/metadata.yaml)")
+    print(arena_from_bag(bag, folder / "figures" / "arena.png", args.step))
+    if args.gif:
+        print(animation_from_bag(bag, folder / "figures" / "run.gif", args.fps, max(1, args.every)))
+    return 0
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from aita_tools import bench_command
+
+    return bench_command.main(args)
+
+
 def _model(args: argparse.Namespace) -> int:
     from aita_tools import model_command
 
@@ -54,15 +81,18 @@ def build_parser() -> argparse.ArgumentParser:
         p.set_defaults(handler=handler)
         return p
 
-    run = add("run", "Run one scenario with the ROS 2 node set or the in-process engine.", _not_yet(4))
-    run.add_argument("config", nargs="?", default="configs/default.yaml", help="experiment config (YAML)")
-    run.add_argument("--engine", choices=["ros", "inproc"], default="ros", help="which engine steps the world")
+    run = add("run", "Run one scenario with the ROS 2 node set or the in-process engine.", _run)
+    run.add_argument("config", nargs="?", default="default.yaml",
+                     help="experiment config (YAML; a name is looked up in configs/; default: default.yaml)")
+    run.add_argument("--engine", choices=["ros", "inproc"], default="inproc", help="which engine steps the world")
     run.add_argument("--allocator", help="allocator name (caita, daita, gta, psi, rnd, threshold)")
     run.add_argument("--robots", type=int, help="number of robots")
     run.add_argument("--seed", type=int, help="random seed")
     run.add_argument("--steps", type=int, help="stop after this many steps at most")
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a config value")
-    run.add_argument("--out", help="run folder to write")
+    run.add_argument("--out", help="run folder to write (default: runs/<allocator>-<robots>r-s<seed>-...)")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.add_argument("--no-figures", action="store_true", help="skip the arena figure")
 
     model = add("model", "Cornejo's abstract model: convergence of AITA without an arena.", _model)
     from aita_tools import model_command
@@ -70,11 +100,18 @@ def build_parser() -> argparse.ArgumentParser:
     model_command.add_arguments(model)
     metrics = add("metrics", "Compute the metrics of a recorded run from its bag.", _not_yet(6))
     metrics.add_argument("bag", help="run folder or bag folder")
-    plot = add("plot", "Draw figures of a run or a sweep.", _not_yet(4))
-    plot.add_argument("target", help="run folder or sweep folder")
+    plot = add("plot", "Draw figures of a run (arena snapshot, or a GIF with --gif).", _plot)
+    plot.add_argument("target", help="run folder")
+    plot.add_argument("--step", type=int, help="snapshot nearest this step (default: the last)")
+    plot.add_argument("--gif", action="store_true", help="also render an animation of the run")
+    plot.add_argument("--fps", type=int, default=10, help="GIF frames per second")
+    plot.add_argument("--every", type=int, default=1, help="GIF: use every n-th snapshot")
     sweep = add("sweep", "Run an experiment grid (allocators x robots x noise x range x seeds).", _not_yet(6))
     sweep.add_argument("config", help="sweep config (YAML)")
-    add("bench", "Measure the engines' speed; prints JSON.", _not_yet(4))
+    bench = add("bench", "Measure the engines' speed; prints JSON with --json.", _bench)
+    from aita_tools import bench_command
+
+    bench_command.add_arguments(bench)
 
     topic = add("topic", "Inspect live topics (like 'ros2 topic').", _not_yet(5))
     topic.add_argument("action", choices=["list", "info", "echo", "hz"])

@@ -1,0 +1,121 @@
+"""The experiment config: one typed tree built from YAML, validated before anything starts.
+
+``load_experiment`` reads a file (with ``extends:``), applies ``--set`` overrides and the
+command-line shortcuts, and returns an :class:`Experiment`; every error names its key.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+from aita_allocators.algorithms import available, make_params
+from aita_allocators.core.aita import AitaParams
+from aita_allocators.core.demand import DemandParams
+from aita_allocators.core.typed_config import ConfigError, build, require, sub
+from aita_sim.radio import RadioParams
+from aita_sim.world.arena import ArenaParams
+from aita_sim.world.params import FaultParams, RobotParams, WorkforceParams, WorldParams
+
+
+@dataclass(frozen=True)
+class RunParams:
+    """What to run and when to stop."""
+
+    allocator: str
+    robots: int
+    seed: int
+    # Hard stop (steps); the run also stops when target_processed resources are processed.
+    max_steps: int
+    target_processed: int | None
+    # Seconds of simulated time per step.
+    dt: float
+    # Steps of silence after which a robot no longer counts as supply.
+    gone_after: int
+
+    def validate(self, prefix: str) -> None:
+        names = sorted(available())
+        require(self.allocator in names, sub(prefix, "allocator"),
+                f"unknown allocator {self.allocator!r} (known: {', '.join(names)})")
+        require(self.robots >= 1, sub(prefix, "robots"), f"must be >= 1, got {self.robots}")
+        require(self.seed >= 0, sub(prefix, "seed"), "must be >= 0")
+        require(self.max_steps >= 1, sub(prefix, "max_steps"), "must be >= 1")
+        require(self.target_processed is None or self.target_processed >= 1, sub(prefix, "target_processed"),
+                "must be >= 1 or null")
+        require(self.dt > 0, sub(prefix, "dt"), "must be > 0 seconds")
+        require(self.gone_after >= 1, sub(prefix, "gone_after"), "must be >= 1 step")
+
+
+@dataclass(frozen=True)
+class RecordParams:
+    """What the run's bag holds: demand/supply, radio counts and clock every step; robot
+    statuses and world snapshots every few steps (and always at the last step)."""
+
+    status_every: int
+    snapshot_every: int
+
+    def validate(self, prefix: str) -> None:
+        require(self.status_every >= 1, sub(prefix, "status_every"), "must be >= 1 step")
+        require(self.snapshot_every >= 1, sub(prefix, "snapshot_every"), "must be >= 1 step")
+
+
+@dataclass(frozen=True)
+class RosParams:
+    """How the ROS engine lays out its processes."""
+
+    # Robot allocator nodes per process (each process runs an EventsExecutor).
+    robots_per_process: int
+    # Seconds the world waits for a robot's assignment before marking it unresponsive.
+    step_timeout_s: float
+    # Seconds to wait for the whole node graph to come up.
+    startup_timeout_s: float
+
+    def validate(self, prefix: str) -> None:
+        require(self.robots_per_process >= 1, sub(prefix, "robots_per_process"), "must be >= 1")
+        require(self.step_timeout_s > 0, sub(prefix, "step_timeout_s"), "must be > 0")
+        require(self.startup_timeout_s > 0, sub(prefix, "startup_timeout_s"), "must be > 0")
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """A whole, validated experiment config."""
+
+    run: RunParams
+    demand: DemandParams
+    world: WorldParams
+    radio: RadioParams
+    record: RecordParams
+    ros: RosParams
+    aita: AitaParams
+    allocator_params: object
+    raw: Mapping[str, Any]
+
+
+_SECTIONS = ("run", "demand", "arena", "robot", "radio", "workforce", "faults", "record", "ros", "aita", "allocators",
+             "sweep")
+
+
+def experiment_from_mapping(data: Mapping[str, Any]) -> Experiment:
+    """Validate a config mapping into an :class:`Experiment` (raises :class:`ConfigError`)."""
+    unknown = sorted(set(data) - set(_SECTIONS))
+    if unknown:
+        raise ConfigError(unknown[0], f"unknown section (known: {', '.join(_SECTIONS)})")
+    for name in _SECTIONS[:-1]:
+        if name not in data:
+            raise ConfigError(name, "missing section")
+    run = build(RunParams, data["run"], "run")
+    allocators = data["allocators"]
+    if not isinstance(allocators, Mapping) or run.allocator not in allocators:
+        raise ConfigError(f"allocators.{run.allocator}", "missing section for the chosen allocator")
+    world = WorldParams(arena=build(ArenaParams, data["arena"], "arena"),
+                        robot=build(RobotParams, data["robot"], "robot"),
+                        workforce=build(WorkforceParams, data["workforce"], "workforce"),
+                        faults=build(FaultParams, data["faults"], "faults"), dt=run.dt)
+    for robot in world.faults.fail_robots:
+        require(0 <= robot < run.robots, "faults.fail_robots", f"robot {robot} is not in the roster of {run.robots}")
+    return Experiment(run=run, demand=build(DemandParams, data["demand"], "demand"), world=world,
+                      radio=build(RadioParams, data["radio"], "radio"),
+                      record=build(RecordParams, data["record"], "record"),
+                      ros=build(RosParams, data["ros"], "ros"),
+                      aita=build(AitaParams, data["aita"], "aita"),
+                      allocator_params=make_params(run.allocator, allocators[run.allocator], data["aita"]),
+                      raw=data)

@@ -1,0 +1,148 @@
+"""The in-process engine: one process steps the world, the radio, the nest and a batch
+allocator holding every robot. Fast, for sweeps; same objects and same results as the ROS
+node set.
+
+Order within step k (the ROS engine keeps the same order across its nodes):
+sense (world at k) -> every robot decides from its sensing, the packet the radio delivered
+and the nest's reply -> the radio delivers this step's broadcasts for k+1 (positions at k)
+and the nest answers this step's reports for k+1 -> the world executes the decisions (k+1).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from aita_allocators.algorithms import create
+from aita_allocators.algorithms.information_centre import InformationCentre, Reports
+from aita_allocators.core.demand import demand_from_work
+from aita_allocators.core.interface import Context, Inbox, NestReply, Observation
+from aita_allocators.core.random import CounterRandom, Stream
+from aita_sim.config import Experiment
+from aita_sim.radio import Medium, RadioCounts
+from aita_sim.world.arena import DUMP
+from aita_sim.world.model import World
+
+StepHook = Callable[[int, World], None]
+
+
+@dataclass
+class RunResult:
+    """What a finished run tells its caller (the summary itself is computed from the bag)."""
+
+    steps: int
+    processed: int
+    wall_s: float
+
+
+class Simulation:
+    """Everything of one run, stepped by :meth:`step`."""
+
+    def __init__(self, exp: Experiment) -> None:
+        self.exp = exp
+        n = exp.run.robots
+        self.rng = CounterRandom(exp.run.seed)
+        self.world = World(exp.world, n, self.rng)
+        self.context = Context(roster=n, demand=exp.demand, gone_after=exp.run.gone_after, rng=self.rng)
+        self.allocator = create(exp.run.allocator, exp.allocator_params, self.context)
+        self.centre = InformationCentre(exp.allocator_params, self.context) if exp.run.allocator == "caita" else None
+        self.medium = Medium(exp.radio, self.rng)
+        self.ids = np.arange(n)
+        self.state = self.allocator.initial_state(self.ids)
+        self.inbox = Inbox.nothing(n, n, self.allocator.data_width)
+        self.reply = NestReply.nothing(n)
+
+    def true_demand(self) -> np.ndarray:
+        """The world's demand now."""
+        return demand_from_work(self.exp.demand, self.world.state.step, self.world.total_work())
+
+    def step(self, recorder: Any = None) -> RadioCounts:
+        """One step of the whole system; returns the radio's counts."""
+        world, s = self.world, self.world.state
+        k = s.step
+        live = world.live
+        if recorder is not None:
+            recorder.world(world, self.true_demand())
+        obs = Observation(step=k, robot_ids=self.ids, carrying=s.carrying >= 0, in_dump=world.areas() == DUMP,
+                          work_done=s.work.copy(), inbox=self.inbox, reply=self.reply, active=live)
+        self.state, decision = self.allocator.step(self.state, obs)
+        packets = self.allocator.packets(self.state)
+        counts = RadioCounts()
+        if self.allocator.broadcasts:
+            talking = np.flatnonzero(live)
+            delivery = self.medium.broadcast(k, talking, s.pos, live)
+            rows = np.where(delivery.packet >= 0, talking[np.maximum(delivery.packet, 0)], -1)
+            self.inbox = Inbox(packet=rows, packets=packets)
+            counts.add(delivery.counts)
+        if recorder is not None:
+            recorder.statuses(k, world, packets, decision, live)
+        if self.centre is not None:
+            counts.add(self._reports(k, decision, live, obs))
+            if recorder is not None:
+                view = self.centre.view(k)
+                recorder.nest(k, view.demand, view.supply)
+        if recorder is not None:
+            recorder.radio(k, counts)
+        world.step(decision.task, decision.state, decision.go_home)
+        return counts
+
+    def _reports(self, k: int, decision: Any, live: np.ndarray, obs: Observation) -> RadioCounts:
+        assert self.centre is not None
+        reporters = np.flatnonzero(decision.report & live)
+        reached = reporters[self.medium.leg(k, reporters, Stream.REPORT_LOSS)]
+        self.reply = NestReply.nothing(self.ids.shape[0])
+        answered = np.zeros(0, np.int64)
+        if reached.size:
+            replies = self.centre.handle(Reports(step=k, robot_ids=reached, task=decision.task[reached],
+                                                 state=decision.state[reached],
+                                                 potential=decision.potential[reached],
+                                                 work=obs.work_done[reached], carrying=obs.carrying[reached]))
+            back = self.medium.leg(k, reached, Stream.REPLY_LOSS)
+            answered = reached[back]
+            self.reply.delivered[answered] = True
+            self.reply.task[answered] = replies.task[back]
+            self.reply.state[answered] = replies.state[back]
+            self.reply.potential[answered] = replies.potential[back]
+        sent = reporters.size + reached.size
+        delivered = reached.size + answered.size
+        return RadioCounts(sent=sent, lost=sent - delivered, delivered=delivered)
+
+    def done(self) -> bool:
+        """The experiment's end condition."""
+        target = self.exp.run.target_processed
+        return (target is not None and self.world.processed() >= target) or self.world.state.step >= self.exp.run.max_steps
+
+
+def run(exp: Experiment, bag: Path | None, progress: bool = True, on_step: StepHook | None = None) -> RunResult:
+    """Run to the end condition, recording into ``bag`` (a folder) unless it is None."""
+    from tqdm import tqdm
+
+    sim = Simulation(exp)
+    started = time.perf_counter()
+    bar = tqdm(total=exp.run.max_steps, unit="step", desc=f"{exp.run.allocator} x{exp.run.robots}",
+               disable=not progress, smoothing=0.1)
+    recorder_cm: Any = None
+    if bag is not None:
+        from aita_sim.engine.recorder import StepRecorder
+
+        recorder_cm = StepRecorder(bag, exp)
+    recorder = recorder_cm.__enter__() if recorder_cm else None
+    try:
+        while not sim.done():
+            sim.step(recorder)
+            if on_step is not None:
+                on_step(sim.world.state.step, sim.world)
+            if sim.world.state.step % 100 == 0:
+                bar.update(100)
+                bar.set_postfix(processed=sim.world.processed(), refresh=False)
+        if recorder is not None:
+            recorder.world(sim.world, sim.true_demand(), force_snapshot=True)
+    finally:
+        if recorder_cm is not None:
+            recorder_cm.__exit__(None, None, None)
+        bar.close()
+    return RunResult(steps=sim.world.state.step, processed=sim.world.processed(),
+                     wall_s=time.perf_counter() - started)

@@ -1,0 +1,65 @@
+"""What the in-process engine records each step, through the real ROS message classes."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from rclpy.serialization import serialize_message
+
+from aita_allocators.core.interface import Decision, Packets
+from aita_sim.config import Experiment
+from aita_sim.radio import RadioCounts
+from aita_sim.recording import messages, topics
+from aita_sim.recording.bag import BagWriter
+from aita_sim.world.model import World
+
+
+class StepRecorder:
+    """Writes demand/supply, radio counts and /clock every step, statuses and snapshots at
+    their decimation, into a rosbag2 MCAP folder."""
+
+    def __init__(self, path: Path, exp: Experiment) -> None:
+        self.exp = exp
+        self.dt = exp.run.dt
+        self.caita = exp.run.allocator == "caita"
+        self.bag = BagWriter(path, topics.recorded_topics(exp.run.robots, self.caita))
+
+    def __enter__(self) -> "StepRecorder":
+        self.bag.__enter__()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.bag.__exit__(*exc)
+
+    def _write(self, topic: str, step: int, msg: object) -> None:
+        self.bag.write(topic, messages.stamp_ns(step, self.dt), serialize_message(msg))
+
+    def world(self, world: World, demand: np.ndarray, force_snapshot: bool = False) -> None:
+        """The world's side of a step: clock, true demand and supply, maybe a snapshot."""
+        step = world.state.step
+        self._write(topics.CLOCK, step, messages.clock(step, self.dt))
+        self._write(topics.DEMAND_SUPPLY, step,
+                    messages.demand_supply(step, self.dt, demand, world.supply(), world.processed()))
+        if force_snapshot or step % self.exp.record.snapshot_every == 0:
+            self._write(topics.SNAPSHOT, step, messages.snapshot(world.state, self.dt))
+
+    def radio(self, step: int, counts: RadioCounts) -> None:
+        """The radio's counts of a step."""
+        self._write(topics.RADIO_STATS, step, messages.radio_stats(step, counts))
+
+    def statuses(self, step: int, world: World, packets: Packets, decision: Decision, talking: np.ndarray) -> None:
+        """Every talking robot's broadcast, at the status decimation."""
+        if step % self.exp.record.status_every:
+            return
+        s = world.state
+        for robot in np.flatnonzero(talking):
+            pose = np.array([s.pos[robot, 0], s.pos[robot, 1], s.heading[robot]])
+            msg = messages.status(step, int(robot), packets, decision, pose, bool(s.carrying[robot] >= 0),
+                                  s.work[robot])
+            msg.robot_id = int(robot)
+            self._write(topics.status_topic(int(robot)), step, msg)
+
+    def nest(self, step: int, demand: np.ndarray, supply: np.ndarray) -> None:
+        """The nest's view (CAITA), at the status decimation."""
+        if step % self.exp.record.status_every == 0:
+            self._write(topics.NEST_VIEW, step, messages.demand_supply(step, self.dt, demand, supply, 0))

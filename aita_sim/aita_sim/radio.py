@@ -1,0 +1,108 @@
+"""The radio medium: every transmission of the run passes through here.
+
+A broadcast reaches each other robot in the arena unless the receiver is beyond
+``comm_range`` (true positions) or noise loses it (probability ``p_noise``); of the packets
+that arrive at a robot in one step it keeps at most ``capacity`` (one), chosen at random.
+CAITA's report and reply legs are single transmissions, lost with ``p_noise``. Every draw is
+keyed by (seed, sender, receiver, step), so the ROS radio node, which wraps this same
+object, delivers exactly what the in-process engine does.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from aita_allocators.core.interface import Inbox, Packets
+from aita_allocators.core.random import CounterRandom, Stream
+from aita_allocators.core.typed_config import require, sub
+
+
+@dataclass(frozen=True)
+class RadioParams:
+    """Loss, range and capacity."""
+
+    p_noise: float
+    comm_range: float
+    capacity: int
+
+    def validate(self, prefix: str) -> None:
+        require(0.0 <= self.p_noise <= 1.0, sub(prefix, "p_noise"), f"must be a probability in [0, 1], got {self.p_noise}")
+        require(self.comm_range >= 0, sub(prefix, "comm_range"), "must be >= 0 metres")
+        require(self.capacity == 1, sub(prefix, "capacity"), "only a capacity of 1 packet per step is modelled")
+
+
+@dataclass
+class RadioCounts:
+    """What happened to transmissions. ``sent = lost + out_of_range + dropped_capacity + delivered``."""
+
+    sent: int = 0
+    lost: int = 0
+    out_of_range: int = 0
+    dropped_capacity: int = 0
+    delivered: int = 0
+
+    def add(self, other: "RadioCounts") -> None:
+        """Accumulate another step's counts."""
+        for name in ("sent", "lost", "out_of_range", "dropped_capacity", "delivered"):
+            setattr(self, name, getattr(self, name) + getattr(other, name))
+
+    def as_dict(self) -> dict[str, int]:
+        """The counts by name."""
+        return {name: getattr(self, name) for name in ("sent", "lost", "out_of_range", "dropped_capacity", "delivered")}
+
+
+@dataclass
+class Delivery:
+    """One step of broadcasts: which packet row each receiver got (or -1), and the counts."""
+
+    packet: np.ndarray  # int [N] row into the step's packets, by receiver id
+    counts: RadioCounts = field(default_factory=RadioCounts)
+
+
+class Medium:
+    """Loss, range and capacity for broadcasts and CAITA legs."""
+
+    def __init__(self, params: RadioParams, rng: CounterRandom) -> None:
+        self.params = params
+        self.rng = rng
+
+    def broadcast(self, step: int, senders: np.ndarray, positions: np.ndarray, listening: np.ndarray) -> Delivery:
+        """Deliver one step of broadcasts. ``senders`` are robot ids (rows of the step's
+        packets, in order), ``positions`` every robot's true position [N, 2], ``listening``
+        which robots can receive [N]."""
+        n = positions.shape[0]
+        out = np.full(n, -1, np.int64)
+        senders = np.asarray(senders, np.int64)
+        receivers = np.flatnonzero(listening)
+        if senders.size == 0 or receivers.size == 0:
+            return Delivery(out)
+        s, r = np.meshgrid(senders, receivers, indexing="ij")  # [S, R]
+        pair = s != r
+        delta = positions[s] - positions[r]
+        in_range = (delta * delta).sum(axis=-1) <= self.params.comm_range ** 2
+        u_loss = self.rng.uniform(Stream.RADIO_LOSS, s, step, other=r)[..., 0]
+        lost = pair & in_range & (u_loss < self.params.p_noise)
+        arrived = pair & in_range & ~lost
+        # Capacity: each receiver keeps the arrived packet with the highest random priority.
+        priority = np.where(arrived, self.rng.uniform(Stream.RADIO_CAPACITY, s, step, other=r)[..., 0], -1.0)
+        best = np.argmax(priority, axis=0)
+        got = arrived.any(axis=0)
+        out[receivers[got]] = best[got]
+        delivered = int(got.sum())
+        counts = RadioCounts(sent=int(pair.sum()), lost=int(lost.sum()), out_of_range=int((pair & ~in_range).sum()),
+                             dropped_capacity=int(arrived.sum()) - delivered, delivered=delivered)
+        return Delivery(out, counts)
+
+    def leg(self, step: int, robots: np.ndarray, stream: Stream) -> np.ndarray:
+        """Which of the given robots' single transmissions (a report, or a reply to them)
+        get through the noise."""
+        robots = np.asarray(robots, np.int64)
+        if robots.size == 0:
+            return np.zeros(0, bool)
+        return self.rng.uniform(stream, robots, step)[:, 0] >= self.params.p_noise
+
+
+def inbox_for(delivery: Delivery, packets: Packets, robot_ids: np.ndarray) -> Inbox:
+    """The inbox of a batch of robots from a step's delivery."""
+    return Inbox(packet=delivery.packet[np.asarray(robot_ids, np.int64)], packets=packets)

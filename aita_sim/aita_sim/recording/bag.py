@@ -1,0 +1,62 @@
+"""Write a run as a rosbag2 folder (metadata.yaml + one .mcap), the format ``ros2 bag`` reads.
+
+Messages arrive already serialised (CDR bytes from the real ROS message classes, or raw
+from an rclpy subscription), so both engines write byte-identical payloads. The schema of
+each topic is its .msg text with dependencies, as rosbag2 stores it.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Mapping
+
+from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+from rosbags.typesys.store import Typestore
+
+MSG_NAMES = ("Assignment", "RobotStatus", "RobotSensing", "RadioPacket", "RadioStats", "DemandSupply", "WorldSnapshot")
+
+
+def _msg_dir() -> Path:
+    try:
+        from ament_index_python.packages import get_package_share_directory
+
+        return Path(get_package_share_directory("aita_msgs")) / "msg"
+    except Exception:  # noqa: BLE001 - no ament index: use the checkout's sources
+        return Path(__file__).resolve().parents[3] / "aita_msgs" / "msg"
+
+
+def typestore() -> Typestore:
+    """ROS 2 Jazzy's standard types plus aita_msgs, read from their .msg files."""
+    store = get_typestore(Stores.ROS2_JAZZY)
+    folder = _msg_dir()
+    types = {}
+    for name in MSG_NAMES:
+        types.update(get_types_from_msg((folder / f"{name}.msg").read_text(), f"aita_msgs/msg/{name}"))
+    store.register(types)
+    return store
+
+
+class BagWriter:
+    """A context manager writing serialised messages to a rosbag2 MCAP folder."""
+
+    def __init__(self, path: Path, topics: Mapping[str, str]) -> None:
+        self.path = Path(path)
+        self._store = typestore()
+        self._writer = Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
+        self._topics = dict(topics)
+        self._connections: dict[str, object] = {}
+        self.count = 0
+
+    def __enter__(self) -> "BagWriter":
+        self._writer.open()
+        for topic, msgtype in self._topics.items():
+            self._connections[topic] = self._writer.add_connection(topic, msgtype, typestore=self._store)
+        return self
+
+    def write(self, topic: str, stamp_ns: int, data: bytes) -> None:
+        """Append one serialised message."""
+        self._writer.write(self._connections[topic], stamp_ns, data)  # type: ignore[arg-type]
+        self.count += 1
+
+    def __exit__(self, *exc: object) -> None:
+        self._writer.close()

@@ -1,0 +1,75 @@
+"""Typed settings of the world, built from the config's ``robot``, ``arena``, ``workforce``
+and ``faults`` sections (every default lives in configs/default.yaml)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from aita_allocators.core.typed_config import require, sub
+from aita_allocators.core.vocabulary import TASK_NAMES
+from aita_sim.world.arena import ArenaParams
+
+
+@dataclass(frozen=True)
+class RobotParams:
+    """A Thymio II: size, drive, sensors, and how it steers."""
+
+    radius: float
+    wheel_base: float
+    max_speed: float
+    sensor_range: float
+    pickup_radius: float
+    avoidance: bool
+    # Steering: turn rate per radian of heading error (1/s).
+    turn_gain: float
+    # Weight of the proximity-sensor repulsion against the pull of the goal.
+    avoid_gain: float
+    # A waypoint not reached within this many steps is replaced.
+    waypoint_timeout: int
+    # A waypoint closer than this is reached (metres).
+    waypoint_reached: float
+
+    def validate(self, prefix: str) -> None:
+        for name in ("radius", "wheel_base", "max_speed", "sensor_range", "pickup_radius", "waypoint_reached"):
+            require(getattr(self, name) > 0, sub(prefix, name), "must be > 0")
+        require(self.waypoint_timeout >= 1, sub(prefix, "waypoint_timeout"), "must be >= 1 step")
+
+
+@dataclass(frozen=True)
+class WorkforceParams:
+    """Robots leave at ``remove_at`` (after dropping what they carry) and come back at
+    ``return_at``: those doing ``remove_task``, or else the first ``remove_count``."""
+
+    remove_at: int | None
+    return_at: int | None
+    remove_task: str | None
+    remove_count: int | None
+
+    def validate(self, prefix: str) -> None:
+        if self.remove_task is not None:
+            require(self.remove_task in TASK_NAMES, sub(prefix, "remove_task"),
+                    f"must be one of {', '.join(TASK_NAMES)}, got {self.remove_task!r}")
+        if self.remove_at is not None:
+            require(self.remove_task is not None or self.remove_count is not None, sub(prefix, "remove_task"),
+                    "say which robots leave: remove_task or remove_count")
+        if self.return_at is not None:
+            require(self.remove_at is not None and self.return_at > self.remove_at, sub(prefix, "return_at"),
+                    "must come after remove_at")
+
+
+@dataclass(frozen=True)
+class FaultParams:
+    """Robots that fail (stop moving and answering) at a step."""
+
+    fail_at: int | None
+    fail_robots: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class WorldParams:
+    """Everything the world needs."""
+
+    arena: ArenaParams
+    robot: RobotParams
+    workforce: WorkforceParams
+    faults: FaultParams
+    dt: float

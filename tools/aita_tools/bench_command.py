@@ -1,0 +1,89 @@
+"""``aita bench``: how fast the engines step, as JSON (a benchmark, not a test).
+
+In-process cases: 40 robots (avoidance on) for the allocators that talk and for RND, and
+100 / 1,000 / 10,000 robots in arenas grown at equal density (arena scaled by
+sqrt(N / 40), resources by N / 40). Recording is off: this measures stepping.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import platform
+import time
+from pathlib import Path
+from typing import Any
+
+from aita_tools.errors import UserError
+from aita_tools.run_command import load_experiment
+
+INPROC_CASES = [(40, "daita"), (40, "caita"), (40, "psi"), (40, "rnd"), (100, "daita"), (100, "rnd"),
+                (1000, "rnd"), (10000, "rnd")]
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``aita bench``."""
+    parser.add_argument("--engine", choices=["inproc", "ros"], default="inproc", help="engine to measure")
+    parser.add_argument("--robots", help="only these swarm sizes, comma separated")
+    parser.add_argument("--allocator", help="only this allocator")
+    parser.add_argument("--steps", type=int, default=None, help="measured steps per case (default: by size)")
+    parser.add_argument("--json", action="store_true", help="one JSON object per case on stdout")
+    parser.add_argument("--out", default="runs/bench", help="folder for bench.json")
+
+
+def scaled(robots: int, allocator: str, steps: int) -> list[str]:
+    """Overrides for a swarm of ``robots`` at the default density."""
+    factor = math.sqrt(robots / 40)
+    return [f"run.robots={robots}", f"run.allocator={allocator}", f"arena.scale={factor:.6f}",
+            f"arena.resources={int(2000 * robots / 40)}", "run.target_processed=null", f"run.max_steps={steps + 10}"]
+
+
+def measure_inproc(robots: int, allocator: str, steps: int) -> dict[str, Any]:
+    """Steps per second of the in-process engine after a short warm-up."""
+    from aita_sim.engine.inproc import Simulation
+
+    exp = load_experiment("default.yaml", scaled(robots, allocator, steps))
+    sim = Simulation(exp)
+    for _ in range(min(50, steps)):
+        sim.step()
+    started = time.perf_counter()
+    for _ in range(steps):
+        sim.step()
+    wall = time.perf_counter() - started
+    return {"engine": "inproc", "robots": robots, "allocator": allocator, "steps": steps,
+            "steps_per_s": round(steps / wall, 1), "robot_steps_per_s": round(steps * robots / wall, 1),
+            "us_per_robot_step": round(1e6 * wall / (steps * robots), 2), "avoidance": exp.world.robot.avoidance}
+
+
+def main(args: argparse.Namespace) -> int:
+    """Run the cases, print JSON lines or a table, write bench.json."""
+    if args.engine == "ros":
+        from aita_tools.launcher import bench_ros
+
+        rows = bench_ros(args)
+    else:
+        cases = INPROC_CASES
+        if args.robots:
+            try:
+                wanted = {int(v) for v in args.robots.split(",")}
+            except ValueError:
+                raise UserError(f"--robots: expected comma-separated integers, got {args.robots!r}") from None
+            cases = [c for c in cases if c[0] in wanted] or [(n, args.allocator or "rnd") for n in sorted(wanted)]
+        if args.allocator:
+            cases = [c for c in cases if c[1] == args.allocator] or [(c[0], args.allocator) for c in cases]
+        rows = []
+        for robots, allocator in cases:
+            steps = args.steps or (2000 if robots <= 100 else 400 if robots <= 1000 else 60)
+            rows.append(measure_inproc(robots, allocator, steps))
+            row = rows[-1]
+            if args.json:
+                print(json.dumps(row), flush=True)
+            else:
+                print(f"{row['engine']:>7} {row['robots']:>6} {row['allocator']:>9} {row['steps_per_s']:>10.1f} steps/s "
+                      f"{row['robot_steps_per_s']:>12.0f} robot-steps/s {row['us_per_robot_step']:>7.2f} us/robot-step",
+                      flush=True)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "bench.json").write_text(json.dumps({"host": platform.node(), "python": platform.python_version(),
+                                                "rows": rows}, indent=2))
+    return 0

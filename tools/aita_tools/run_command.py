@@ -1,0 +1,68 @@
+"""``aita run``: one scenario through the in-process engine or the ROS 2 node set."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from aita_tools import config_files
+from aita_tools.errors import UserError
+from aita_tools.paths import config_path
+
+
+def load_experiment(config: str, overrides: list[str], allocator: str | None = None, robots: int | None = None,
+                    seed: int | None = None, steps: int | None = None) -> Any:
+    """Read, override and validate a config; errors name the key."""
+    from aita_allocators.core.typed_config import ConfigError
+    from aita_sim.config import experiment_from_mapping
+
+    data = config_files.apply_overrides(config_files.load(config_path(config)), overrides)
+    run = data.setdefault("run", {})
+    for key, value in (("allocator", allocator), ("robots", robots), ("seed", seed), ("max_steps", steps)):
+        if value is not None:
+            run[key] = value
+    try:
+        return experiment_from_mapping(data)
+    except ConfigError as error:
+        raise UserError(f"config: {error}") from None
+
+
+def default_out(exp: Any, engine: str) -> Path:
+    """runs/<allocator>-<robots>r-s<seed>-<engine>-<time>."""
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    return Path("runs") / f"{exp.run.allocator}-{exp.run.robots}r-s{exp.run.seed}-{engine}-{stamp}"
+
+
+def main(args: argparse.Namespace) -> int:
+    """Run, then write the summary and the arena figure; print where they are."""
+    from aita_sim import run_folder
+
+    exp = load_experiment(args.config, args.set, args.allocator, args.robots, args.seed, args.steps)
+    out = Path(args.out) if args.out else default_out(exp, args.engine)
+    try:
+        bag = run_folder.prepare(out, exp)
+    except FileExistsError as error:
+        raise UserError(str(error)) from None
+    if args.engine == "inproc":
+        from aita_sim.engine import inproc
+
+        result = inproc.run(exp, bag, progress=not args.quiet)
+        wall = result.wall_s
+    else:
+        from aita_tools.launcher import run_ros
+
+        wall = run_ros(exp, out, progress=not args.quiet)
+    summary = run_folder.write_summary(out, exp, args.engine, wall)
+    figure = None
+    if not args.no_figures:
+        from aita_tools.figures.arena import arena_from_bag
+
+        figure = arena_from_bag(bag, out / run_folder.FIGURES / "arena.png")
+    print(json.dumps(summary, indent=2))
+    print(f"run folder: {out}", file=sys.stderr)
+    if figure:
+        print(f"figure: {figure}", file=sys.stderr)
+    return 0
