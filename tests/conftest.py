@@ -70,3 +70,11 @@ def make_allocator(default_config: dict):
 def observe():
     """Factory: ``observe(step, ids, carrying=..., in_dump=..., work=..., inbox=..., reply=...)``."""
     return _observation
+
+
+@pytest.fixture(scope="session")
+def experiment():
+    """Factory: an Experiment from configs/default.yaml with ``--set``-style overrides."""
+    from aita_tools.run_command import load_experiment
+
+    return lambda *overrides, **kw: load_experiment("default.yaml", list(overrides), **kw)

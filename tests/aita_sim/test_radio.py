@@ -1,0 +1,74 @@
+"""The radio medium's loss, range and capacity match their parameters."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from aita_allocators.core.random import CounterRandom, Stream
+from aita_sim.radio import Medium, RadioParams
+
+
+def medium(p_noise=0.3, comm_range=13.0, seed=0) -> Medium:
+    return Medium(RadioParams(p_noise=p_noise, comm_range=comm_range, capacity=1), CounterRandom(seed))
+
+
+def line(n, spacing):
+    return np.stack([np.arange(n) * spacing, np.zeros(n)], axis=1)
+
+
+@pytest.mark.parametrize("p_noise", [0.0, 0.3, 0.7, 0.99])
+def test_loss_rate_matches_p_noise(p_noise) -> None:
+    m, pos = medium(p_noise), line(40, 0.1)
+    lost = sent = 0
+    for step in range(50):
+        c = m.broadcast(step, np.arange(40), pos, np.ones(40, bool)).counts
+        lost, sent = lost + c.lost, sent + c.sent
+        assert c.sent == c.lost + c.out_of_range + c.dropped_capacity + c.delivered
+    assert sent == 50 * 40 * 39
+    assert abs(lost / sent - p_noise) < 0.01
+
+
+def test_each_robot_receives_at_most_one_packet_and_never_its_own() -> None:
+    d = medium(0.0).broadcast(3, np.arange(10), line(10, 0.1), np.ones(10, bool))
+    assert d.counts.delivered == 10 and d.counts.dropped_capacity == 10 * 9 - 10
+    assert (d.packet != np.arange(10)).all() and (d.packet >= 0).all()
+
+
+def test_range_cuts_by_true_distance() -> None:
+    pos = line(5, 1.0)  # robots 1 m apart
+    d = medium(0.0, comm_range=1.0).broadcast(0, np.arange(5), pos, np.ones(5, bool))
+    assert d.counts.out_of_range == 5 * 4 - 8  # only neighbours 1 m apart hear each other
+    for receiver, row in enumerate(d.packet):
+        assert abs(int(row) - receiver) == 1
+
+
+def test_the_capacity_pick_is_fair_across_senders() -> None:
+    m, pos = medium(0.0), line(5, 0.1)
+    got = np.zeros(5, int)
+    for step in range(4000):
+        got[m.broadcast(step, np.arange(5), pos, np.ones(5, bool)).packet[0]] += 1
+    assert got[0] == 0 and np.all(np.abs(got[1:] - 1000) < 120)
+
+
+def test_silent_robots_neither_send_nor_receive() -> None:
+    listening = np.array([True, True, False, True])
+    senders = np.array([0, 1, 3])
+    d = medium(0.0).broadcast(0, senders, line(4, 0.1), listening)
+    assert d.packet[2] == -1
+    assert d.counts.sent == 3 * 3 - 3  # pairs among the three live robots
+
+
+def test_delivery_does_not_depend_on_row_order() -> None:
+    pos = np.random.default_rng(0).uniform(-3, 3, (12, 2))
+    m = medium(0.3, comm_range=3.0)
+    a = m.broadcast(5, np.arange(12), pos, np.ones(12, bool))
+    order = np.random.default_rng(1).permutation(12)
+    b = m.broadcast(5, order, pos, np.ones(12, bool))
+    senders_a = np.where(a.packet >= 0, np.arange(12)[np.maximum(a.packet, 0)], -1)
+    senders_b = np.where(b.packet >= 0, order[np.maximum(b.packet, 0)], -1)
+    np.testing.assert_array_equal(senders_a, senders_b)
+
+
+def test_caita_legs_are_lost_at_p_noise() -> None:
+    ok = medium(0.3).leg(0, np.arange(20_000), Stream.REPORT_LOSS)
+    assert abs(ok.mean() - 0.7) < 0.015

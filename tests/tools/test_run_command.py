@@ -1,0 +1,51 @@
+"""`aita run --engine inproc`, `aita plot` and `aita bench` from the command line."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+
+def aita(*args: str, timeout: float = 300) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "aita_tools.cli", *args], capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def test_run_writes_the_run_folder_and_prints_the_summary(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    result = aita("run", "--engine", "inproc", "--allocator", "gta", "--robots", "12", "--seed", "2",
+                  "--steps", "200", "--set", "run.target_processed=null", "--out", str(out), "--quiet")
+    assert result.returncode == 0, result.stderr
+    summary = json.loads(result.stdout)
+    assert (summary["allocator"], summary["robots"], summary["seed"], summary["steps"]) == ("gta", 12, 2, 200)
+    assert json.loads((out / "summary.json").read_text()) == summary
+    assert (out / "bag" / "metadata.yaml").is_file() and (out / "config.yaml").is_file()
+    png = out / "figures" / "arena.png"
+    assert png.stat().st_size > 20_000
+
+
+def test_plot_redraws_and_animates_a_run(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    assert aita("run", "--engine", "inproc", "--robots", "6", "--steps", "120", "--set", "record.snapshot_every=20",
+                "--out", str(out), "--quiet", "--no-figures").returncode == 0
+    result = aita("plot", str(out), "--gif", "--step", "40")
+    assert result.returncode == 0, result.stderr
+    gif = out / "figures" / "run.gif"
+    assert gif.read_bytes()[:6] in (b"GIF89a", b"GIF87a") and gif.stat().st_size > 10_000
+    assert aita("plot", str(tmp_path / "nothing")).returncode == 2
+
+
+def test_run_rejects_bad_configs_before_starting(tmp_path: Path) -> None:
+    result = aita("run", "--set", "radio.p_noise=7", "--out", str(tmp_path / "x"))
+    assert result.returncode == 2 and "radio.p_noise" in result.stderr
+    assert not (tmp_path / "x").exists()
+
+
+def test_bench_prints_json_rows(tmp_path: Path) -> None:
+    result = aita("bench", "--json", "--robots", "40", "--allocator", "rnd", "--steps", "50", "--out", str(tmp_path))
+    assert result.returncode == 0, result.stderr
+    row = json.loads(result.stdout.splitlines()[0])
+    assert {"engine", "robots", "allocator", "steps_per_s", "robot_steps_per_s"} <= set(row)
+    assert row["engine"] == "inproc" and row["robots"] == 40 and row["robot_steps_per_s"] > 0
+    assert json.loads((tmp_path / "bench.json").read_text())["rows"][0]["robots"] == 40
