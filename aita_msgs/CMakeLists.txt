@@ -16,6 +16,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/RadioStats.msg"
   "msg/DemandSupply.msg"
   "msg/WorldSnapshot.msg"
+  "msg/WorldStep.msg"
   "srv/Report.srv"
   DEPENDENCIES builtin_interfaces geometry_msgs
 )

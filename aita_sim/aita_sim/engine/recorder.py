@@ -9,7 +9,9 @@ from rclpy.serialization import serialize_message
 from aita_allocators.core.interface import Decision, Packets
 from aita_sim.config import Experiment
 from aita_sim.radio import RadioCounts
-from aita_sim.recording import messages, topics
+from aita_allocators.ros import convert
+from aita_allocators.ros import graph as topics
+from aita_sim.recording import messages
 from aita_sim.recording.bag import BagWriter
 from aita_sim.world.model import World
 
@@ -54,7 +56,7 @@ class StepRecorder:
         s = world.state
         for robot in np.flatnonzero(talking):
             pose = np.array([s.pos[robot, 0], s.pos[robot, 1], s.heading[robot]])
-            msg = messages.status(step, int(robot), packets, decision, pose, bool(s.carrying[robot] >= 0),
+            msg = convert.status(step, int(robot), packets, decision, pose, bool(s.carrying[robot] >= 0),
                                   s.work[robot])
             msg.robot_id = int(robot)
             self._write(topics.status_topic(int(robot)), step, msg)

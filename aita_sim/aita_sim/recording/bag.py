@@ -13,7 +13,8 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore, get_types_from_msg
 from rosbags.typesys.store import Typestore
 
-MSG_NAMES = ("Assignment", "RobotStatus", "RobotSensing", "RadioPacket", "RadioStats", "DemandSupply", "WorldSnapshot")
+MSG_NAMES = ("Assignment", "RobotStatus", "RobotSensing", "RadioPacket", "RadioStats", "DemandSupply", "WorldSnapshot",
+             "WorldStep")
 
 
 def _msg_dir() -> Path:

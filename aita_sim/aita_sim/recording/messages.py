@@ -5,8 +5,7 @@ import numpy as np
 from builtin_interfaces.msg import Time
 from rosgraph_msgs.msg import Clock
 
-from aita_allocators.core.interface import Decision, Packets
-from aita_msgs.msg import DemandSupply, RadioStats, RobotStatus, WorldSnapshot
+from aita_msgs.msg import DemandSupply, RadioStats, WorldSnapshot, WorldStep
 from aita_sim.radio import RadioCounts
 from aita_sim.world.model import WorldState
 
@@ -58,43 +57,10 @@ def snapshot(world: WorldState, dt: float) -> WorldSnapshot:
     return msg
 
 
-def status(step: int, row: int, packets: Packets, decision: Decision, pose: np.ndarray, carrying: bool,
-           work: np.ndarray) -> RobotStatus:
-    """Robot ``packets.sender[row]``'s broadcast: its status, belief and gossip table."""
-    robot = int(packets.sender[row]) if len(packets) else int(row)
-    msg = RobotStatus(step=step, robot_id=robot, task=int(decision.task[row]), state=int(decision.state[row]),
-                      carrying=bool(carrying))
-    msg.pose.x, msg.pose.y = float(pose[0]), float(pose[1])
-    msg.pose.theta = float(pose[2]) if pose.shape[0] > 2 else 0.0
-    msg.work_done = np.asarray(work, np.uint32)
-    # NaN says "this allocator holds no belief" (RND, CAITA robots).
-    msg.demand_belief = np.asarray(decision.demand_belief[row], np.float64)
-    if len(packets):
-        known = np.flatnonzero(packets.heard[row] >= 0)
-        msg.known_ids = known.astype(np.uint16)
-        msg.known_tasks = packets.task[row, known].astype(np.int8)
-        msg.known_states = packets.state[row, known].astype(np.uint8)
-        msg.known_work = packets.work[row, known].astype(np.uint32).ravel()
-        msg.known_heard_step = packets.heard[row, known].astype(np.uint32)
-        data = np.zeros(4)
-        data[: packets.data.shape[1]] = packets.data[row]
-        msg.allocator_data = data
+def world_step(world: WorldState, live: np.ndarray, dt: float) -> WorldStep:
+    """Who is in the arena and where, this step (the radio's and the nest's input)."""
+    msg = WorldStep(step=world.step, stamp=sim_time(world.step, dt))
+    msg.live = [bool(v) for v in live]
+    msg.x = world.pos[:, 0].astype(np.float64)
+    msg.y = world.pos[:, 1].astype(np.float64)
     return msg
-
-
-def packets_from_statuses(statuses: list[RobotStatus], roster: int, data_width: int) -> Packets:
-    """The inverse of :func:`status`: rebuild broadcast rows (ROS nodes receive messages)."""
-    p = len(statuses)
-    packets = Packets(sender=np.zeros(p, np.int64), task=np.full((p, roster), -1, np.int8),
-                      state=np.zeros((p, roster), np.int8), work=np.zeros((p, roster, 3), np.uint32),
-                      heard=np.full((p, roster), -1, np.int64), data=np.zeros((p, data_width)))
-    for row, msg in enumerate(statuses):
-        packets.sender[row] = msg.robot_id
-        ids = np.asarray(msg.known_ids, np.int64)
-        packets.task[row, ids] = np.asarray(msg.known_tasks, np.int8)
-        packets.state[row, ids] = np.asarray(msg.known_states, np.int8)
-        packets.work[row, ids] = np.asarray(msg.known_work, np.uint32).reshape(-1, 3)
-        packets.heard[row, ids] = np.asarray(msg.known_heard_step, np.int64)
-        if data_width:
-            packets.data[row] = np.asarray(msg.allocator_data, np.float64)[:data_width]
-    return packets

@@ -1,0 +1,110 @@
+"""Conversions between the core's arrays and aita_msgs messages, for every node.
+
+The core works on batches; a ROS robot node is a batch of one. These functions keep the
+two engines' data identical: what a robot broadcasts in-process is exactly what its
+``RobotStatus`` carries over DDS.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from aita_allocators.algorithms.information_centre import Replies, Reports
+from aita_allocators.core.interface import Decision, Inbox, NestReply, Observation, Packets
+from aita_msgs.msg import Assignment, RadioPacket, RobotSensing, RobotStatus
+from aita_msgs.srv import Report
+
+DATA_SLOTS = 4  # RobotStatus.allocator_data is float64[4]
+
+
+def status(step: int, row: int, packets: Packets, decision: Decision, pose: np.ndarray, carrying: bool,
+           work: np.ndarray) -> RobotStatus:
+    """Robot ``packets.sender[row]``'s broadcast: its status, belief and gossip table."""
+    robot = int(packets.sender[row]) if len(packets) else int(row)
+    msg = RobotStatus(step=step, robot_id=robot, task=int(decision.task[row]), state=int(decision.state[row]),
+                      carrying=bool(carrying))
+    msg.pose.x, msg.pose.y = float(pose[0]), float(pose[1])
+    msg.pose.theta = float(pose[2]) if pose.shape[0] > 2 else 0.0
+    msg.work_done = np.asarray(work, np.uint32)
+    # NaN says "this allocator holds no belief" (RND, CAITA robots).
+    msg.demand_belief = np.asarray(decision.demand_belief[row], np.float64)
+    if len(packets):
+        known = np.flatnonzero(packets.heard[row] >= 0)
+        msg.known_ids = known.astype(np.uint16)
+        msg.known_tasks = packets.task[row, known].astype(np.int8)
+        msg.known_states = packets.state[row, known].astype(np.uint8)
+        msg.known_work = packets.work[row, known].astype(np.uint32).ravel()
+        msg.known_heard_step = packets.heard[row, known].astype(np.uint32)
+        data = np.zeros(DATA_SLOTS)
+        data[: packets.data.shape[1]] = packets.data[row]
+        msg.allocator_data = data
+    return msg
+
+
+def packets_from_statuses(statuses: list[RobotStatus], roster: int, data_width: int) -> Packets:
+    """The inverse of :func:`status`: rebuild broadcast rows (ROS nodes receive messages)."""
+    p = len(statuses)
+    packets = Packets(sender=np.zeros(p, np.int64), task=np.full((p, roster), -1, np.int8),
+                      state=np.zeros((p, roster), np.int8), work=np.zeros((p, roster, 3), np.uint32),
+                      heard=np.full((p, roster), -1, np.int64), data=np.zeros((p, data_width)))
+    for row, msg in enumerate(statuses):
+        packets.sender[row] = msg.robot_id
+        ids = np.asarray(msg.known_ids, np.int64)
+        packets.task[row, ids] = np.asarray(msg.known_tasks, np.int8)
+        packets.state[row, ids] = np.asarray(msg.known_states, np.int8)
+        packets.work[row, ids] = np.asarray(msg.known_work, np.uint32).reshape(-1, 3)
+        packets.heard[row, ids] = np.asarray(msg.known_heard_step, np.int64)
+        if data_width:
+            packets.data[row] = np.asarray(msg.allocator_data, np.float64)[:data_width]
+    return packets
+
+
+def observation(sensing: RobotSensing, inbox: RadioPacket | None, reply: Report.Response | None, roster: int,
+                data_width: int) -> Observation:
+    """One robot's observation of a step, as a batch of one."""
+    ids = np.array([sensing.robot_id], np.int64)
+    if inbox is not None and inbox.delivered:
+        box = Inbox(packet=np.array([0]), packets=packets_from_statuses([inbox.status], roster, data_width))
+    else:
+        box = Inbox.nothing(1, roster, data_width)
+    nest = NestReply.nothing(1)
+    if reply is not None and reply.delivered:
+        nest.delivered[0] = True
+        nest.task[0], nest.state[0] = reply.task, reply.state
+        nest.potential[0] = np.asarray(reply.potentials, np.int16)
+    return Observation(step=int(sensing.step), robot_ids=ids, carrying=np.array([bool(sensing.carrying)]),
+                       in_dump=np.array([sensing.area == RobotSensing.AREA_DUMP]),
+                       work_done=np.asarray(sensing.work_done, np.uint32)[None, :], inbox=box, reply=nest,
+                       active=np.array([bool(sensing.active)]))
+
+
+def assignment(step: int, robot: int, decision: Decision) -> Assignment:
+    """A robot's decision as the world executes it."""
+    return Assignment(step=step, robot_id=robot, task=int(decision.task[0]), state=int(decision.state[0]),
+                      go_home=bool(decision.go_home[0]))
+
+
+def report_request(step: int, robot: int, decision: Decision, sensing: RobotSensing) -> Report.Request:
+    """A CAITA report from a robot's decision and sensing."""
+    request = Report.Request(step=step, robot_id=robot, task=int(decision.task[0]), state=int(decision.state[0]),
+                             carrying=bool(sensing.carrying))
+    request.potentials = np.asarray(decision.potential[0], np.uint8)
+    request.work_done = np.asarray(sensing.work_done, np.uint32)
+    return request
+
+
+def reports_from_request(request: Report.Request) -> Reports:
+    """The nest's batch of one from a service request."""
+    return Reports(step=int(request.step), robot_ids=np.array([request.robot_id], np.int64),
+                   task=np.array([request.task], np.int8), state=np.array([request.state], np.int8),
+                   potential=np.asarray(request.potentials, np.int16)[None, :],
+                   work=np.asarray(request.work_done, np.uint32)[None, :], carrying=np.array([bool(request.carrying)]))
+
+
+def fill_response(response: Report.Response, replies: Replies) -> Report.Response:
+    """The service response from the centre's reply."""
+    response.delivered = True
+    response.task = int(replies.task[0])
+    response.state = int(replies.state[0])
+    response.potentials = np.asarray(replies.potential[0], np.uint8)
+    response.demand = np.asarray(replies.demand[0], np.float64)
+    return response
