@@ -1,0 +1,84 @@
+"""``nest``: the CAITA information centre behind the /nest/report service.
+
+Both legs pass the radio's noise: a lost request never reaches the centre, a lost reply
+reaches the centre but not the robot (the centre has already changed its table). Each
+report's leg counts go to /radio/stats; at the status decimation the centre's view of the
+demand goes to /nest/demand_supply (the CAITA side of the perception error).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+import numpy as np
+from rclpy.node import Node
+
+from aita_allocators.algorithms.information_centre import InformationCentre
+from aita_allocators.core.interface import Context
+from aita_allocators.core.random import CounterRandom, Stream
+from aita_allocators.ros import convert, graph, qos
+from aita_allocators.ros.runtime import load_experiment_file, spin_nodes
+from aita_msgs.msg import DemandSupply, RadioStats, WorldStep
+from aita_msgs.srv import Report
+from aita_sim.radio import Medium, RadioCounts
+from aita_sim.recording import messages
+
+
+class NestNode(Node):
+    """The information centre as a service."""
+
+    def __init__(self, config_file: str) -> None:
+        super().__init__("nest")
+        self.declare_parameter("config_file", config_file)
+        exp = load_experiment_file(str(self.get_parameter("config_file").value))
+        self.exp = exp
+        rng = CounterRandom(exp.run.seed)
+        context = Context(roster=exp.run.robots, demand=exp.demand, gone_after=exp.run.gone_after, rng=rng)
+        self.centre = InformationCentre(exp.allocator_params, context)  # type: ignore[arg-type]
+        self.medium = Medium(exp.radio, rng)
+        self.stats_pub = self.create_publisher(RadioStats, graph.RADIO_STATS, qos.COUNTERS)
+        self.view_pub = self.create_publisher(DemandSupply, graph.NEST_VIEW, qos.COUNTERS)
+        self.create_service(Report, graph.REPORT_SERVICE, self._on_report)
+        self.step_sub: Any = None
+        self._timer = self.create_timer(0.05, self._tick)
+
+    def _tick(self) -> None:
+        if self.step_sub is None and self.stats_pub.get_subscription_count() >= 1 \
+                and self.view_pub.get_subscription_count() >= 1:
+            self.step_sub = self.create_subscription(WorldStep, graph.WORLD_STEP, self._on_step, qos.COUNTERS)
+            self._timer.cancel()
+
+    def _on_step(self, msg: WorldStep) -> None:
+        step = int(msg.step)
+        if step % self.exp.record.status_every == 0:
+            view = self.centre.view(step)
+            self.view_pub.publish(messages.demand_supply(step, self.exp.run.dt, view.demand, view.supply, 0))
+
+    def _on_report(self, request: Report.Request, response: Report.Response) -> Report.Response:
+        step, robot = int(request.step), np.array([request.robot_id], np.int64)
+        counts = RadioCounts(sent=1)
+        response.delivered = False
+        if self.medium.leg(step, robot, Stream.REPORT_LOSS)[0]:
+            replies = self.centre.handle(convert.reports_from_request(request))
+            counts.sent += 1
+            counts.delivered += 1
+            if self.medium.leg(step, robot, Stream.REPLY_LOSS)[0]:
+                convert.fill_response(response, replies)
+                counts.delivered += 1
+        counts.lost = counts.sent - counts.delivered
+        self.stats_pub.publish(RadioStats(step=step, **counts.as_dict()))
+        return response
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the nest node."""
+    argv = sys.argv[1:] if argv is None else argv
+    parser = argparse.ArgumentParser(description="The CAITA nest node.")
+    parser.add_argument("--config", required=True, help="the run's resolved config.yaml")
+    args, ros_args = parser.parse_known_args(argv)
+    return spin_nodes(lambda: [NestNode(args.config)], ["nest", *ros_args])
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""ROS 2 adapters of the world: the ``world`` node and the ``radio`` node."""

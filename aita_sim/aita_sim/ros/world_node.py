@@ -1,0 +1,212 @@
+"""``world``: owns the world model and keeps the node set in lock step.
+
+Step k: publish /clock, /world/step (who is live, where), every robot's sensing, the true
+demand and supply, and at their decimation the snapshot and the viewers' poses and markers;
+then wait for every robot's assignment of step k (a robot silent for ``ros.step_timeout_s``
+is marked unresponsive and the run goes on), execute them, and go on with k+1. At the end
+condition it publishes the final demand/supply and snapshot, then /world/finished, and exits.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from typing import Any
+
+import numpy as np
+from geometry_msgs.msg import Pose, PoseArray
+from rclpy.duration import Duration
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from visualization_msgs.msg import Marker, MarkerArray
+
+from aita_allocators.algorithms import available
+from aita_allocators.core.demand import demand_from_work
+from aita_allocators.core.random import CounterRandom
+from aita_allocators.ros import graph, qos
+from aita_allocators.ros.runtime import load_experiment_file, spin_nodes
+from aita_msgs.msg import Assignment, DemandSupply, RobotSensing, WorldSnapshot, WorldStep
+from aita_sim.recording import messages
+from aita_sim.world.model import World
+
+FINISHED = "/world/finished"
+_COLOURS = {-1: (0.0, 0.0, 0.0), 0: (0.84, 0.15, 0.16), 1: (0.17, 0.63, 0.17), 2: (0.12, 0.47, 0.71)}
+
+
+class WorldNode(Node):
+    """The world, stepping only when every robot has answered."""
+
+    def __init__(self, config_file: str) -> None:
+        super().__init__("world")
+        self.declare_parameter("config_file", config_file)
+        self.declare_parameter("viewer_every", 10)
+        exp = load_experiment_file(str(self.get_parameter("config_file").value))
+        self.exp = exp
+        self.viewer_every = int(self.get_parameter("viewer_every").value)
+        self.n = exp.run.robots
+        self.dt = exp.run.dt
+        self.world = World(exp.world, self.n, CounterRandom(exp.run.seed))
+        self.talks = available()[exp.run.allocator].broadcasts
+        self.caita = exp.run.allocator == "caita"
+        self.clock_pub = self.create_publisher(Clock, graph.CLOCK, qos.COUNTERS)
+        self.step_pub = self.create_publisher(WorldStep, graph.WORLD_STEP, qos.COUNTERS)
+        self.demand_pub = self.create_publisher(DemandSupply, graph.DEMAND_SUPPLY, qos.COUNTERS)
+        self.snapshot_pub = self.create_publisher(WorldSnapshot, graph.SNAPSHOT, qos.LATCHED)
+        self.finished_pub = self.create_publisher(WorldStep, FINISHED, qos.LATCHED)
+        self.poses_pub = self.create_publisher(PoseArray, graph.POSES, qos.VIEWER)
+        self.markers_pub = self.create_publisher(MarkerArray, graph.MARKERS, qos.VIEWER)
+        self.sensing_pubs = [self.create_publisher(RobotSensing, graph.sensing_topic(i), qos.STATE)
+                             for i in range(self.n)]
+        for i in range(self.n):
+            self.create_subscription(Assignment, graph.assignment_topic(i), self._on_assignment, qos.STATE)
+        self.answers: dict[int, Assignment] = {}
+        self.responsive = np.ones(self.n, bool)
+        self.last = {"task": self.world.state.task.copy(), "state": self.world.state.state.copy(),
+                     "go_home": np.zeros(self.n, bool)}
+        self.waiting_since = 0.0
+        self.started = False
+        self.finished = False
+        self.wall_started = 0.0
+        self._timer = self.create_timer(0.05, self._tick)
+
+    # -------------------------------------------------------------------- start-up and timeouts
+
+    def _graph_ready(self) -> bool:
+        ok = all(p.get_subscription_count() >= 1 for p in self.sensing_pubs)
+        ok &= all(self.count_publishers(graph.assignment_topic(i)) >= 1 for i in range(self.n))
+        for pub in (self.demand_pub, self.snapshot_pub, self.finished_pub, self.clock_pub):
+            ok &= pub.get_subscription_count() >= 1
+        ok &= self.step_pub.get_subscription_count() >= int(self.talks) + int(self.caita)
+        return bool(ok)
+
+    def _tick(self) -> None:
+        if self.finished:
+            return
+        if not self.started:
+            if self._graph_ready():
+                self.started = True
+                self.wall_started = time.perf_counter()
+                print(f"world: graph complete, {self.n} robots, stepping", flush=True)
+                self._publish_step()
+            return
+        if time.perf_counter() - self.waiting_since > self.exp.ros.step_timeout_s:
+            silent = [i for i in np.flatnonzero(self.responsive) if i not in self.answers]
+            if silent:
+                self.get_logger().warn(f"step {self.world.state.step}: robots {silent} unresponsive, going on")
+                self.responsive[silent] = False
+                self.world.state.failed[silent] = True
+            self._advance()
+
+    # -------------------------------------------------------------------- the lock step
+
+    def _publish_step(self) -> None:
+        w, s = self.world, self.world.state
+        k = s.step
+        live = w.live
+        self.clock_pub.publish(messages.clock(k, self.dt))
+        self.step_pub.publish(messages.world_step(s, live, self.dt))
+        demand = demand_from_work(self.exp.demand, k, w.total_work())
+        self.demand_pub.publish(messages.demand_supply(k, self.dt, demand, w.supply(), w.processed()))
+        if k % self.exp.record.snapshot_every == 0:
+            self.snapshot_pub.publish(messages.snapshot(s, self.dt))
+        if k % self.viewer_every == 0:
+            self._publish_viewers()
+        areas = w.areas()
+        for i in np.flatnonzero(self.responsive):
+            msg = RobotSensing(step=k, robot_id=int(i), carrying=bool(s.carrying[i] >= 0), area=int(areas[i]),
+                               active=bool(live[i]))
+            msg.pose.x, msg.pose.y, msg.pose.theta = float(s.pos[i, 0]), float(s.pos[i, 1]), float(s.heading[i])
+            msg.work_done = s.work[i].astype(np.uint32)
+            msg.visible_resources = 0
+            self.sensing_pubs[i].publish(msg)
+        self.answers.clear()
+        self.waiting_since = time.perf_counter()
+        if k % 100 == 0:
+            print(f"world: step {k} processed {w.processed()}", flush=True)
+
+    def _on_assignment(self, msg: Assignment) -> None:
+        if not self.started or self.finished or msg.step != self.world.state.step:
+            return
+        self.answers[int(msg.robot_id)] = msg
+        if all(i in self.answers for i in np.flatnonzero(self.responsive)):
+            self._advance()
+
+    def _advance(self) -> None:
+        for i, a in self.answers.items():
+            self.last["task"][i], self.last["state"][i], self.last["go_home"][i] = a.task, a.state, a.go_home
+        self.world.step(self.last["task"], self.last["state"], self.last["go_home"])
+        if self._done():
+            self._finish()
+        else:
+            self._publish_step()
+
+    def _done(self) -> bool:
+        target = self.exp.run.target_processed
+        return ((target is not None and self.world.processed() >= target)
+                or self.world.state.step >= self.exp.run.max_steps)
+
+    def _finish(self) -> None:
+        w, s = self.world, self.world.state
+        k = s.step
+        self.finished = True
+        self.clock_pub.publish(messages.clock(k, self.dt))
+        demand = demand_from_work(self.exp.demand, k, w.total_work())
+        self.demand_pub.publish(messages.demand_supply(k, self.dt, demand, w.supply(), w.processed()))
+        self.snapshot_pub.publish(messages.snapshot(s, self.dt))
+        self.finished_pub.publish(messages.world_step(s, w.live, self.dt))
+        wall = time.perf_counter() - self.wall_started
+        print(f"world: finished at step {k}, processed {w.processed()}, {k / max(wall, 1e-9):.1f} steps/s, "
+              f"wall {wall:.3f} s", flush=True)
+
+    # -------------------------------------------------------------------- viewers (RViz, Foxglove)
+
+    def _publish_viewers(self) -> None:
+        s = self.world.state
+        poses = PoseArray()
+        poses.header.frame_id = "arena"
+        poses.header.stamp = messages.sim_time(s.step, self.dt)
+        markers = MarkerArray()
+        for i in range(self.n):
+            pose = Pose()
+            pose.position.x, pose.position.y = float(s.pos[i, 0]), float(s.pos[i, 1])
+            pose.orientation.z, pose.orientation.w = float(np.sin(s.heading[i] / 2)), float(np.cos(s.heading[i] / 2))
+            poses.poses.append(pose)
+            marker = Marker(id=i, type=Marker.CYLINDER, action=Marker.ADD, ns="robots")
+            marker.header = poses.header
+            marker.pose = pose
+            marker.scale.x = marker.scale.y = 2 * self.exp.world.robot.radius
+            marker.scale.z = 0.05
+            working = s.state[i] >= 3 and s.task[i] >= 0
+            r, g, b = _COLOURS[int(s.task[i]) if working else -1]
+            marker.color.r, marker.color.g, marker.color.b, marker.color.a = r, g, b, 1.0
+            markers.markers.append(marker)
+        self.poses_pub.publish(poses)
+        self.markers_pub.publish(markers)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the world node; the process exits when the run is finished."""
+    argv = sys.argv[1:] if argv is None else argv
+    parser = argparse.ArgumentParser(description="The world node.")
+    parser.add_argument("--config", required=True, help="the run's resolved config.yaml")
+    args, ros_args = parser.parse_known_args(argv)
+
+    def make() -> list[Any]:
+        node = WorldNode(args.config)
+        import rclpy
+
+        def stop_when_finished() -> None:
+            if node.finished:
+                # Reliable delivery needs the writer alive until the recorder has the last messages.
+                for pub in (node.demand_pub, node.snapshot_pub, node.finished_pub, node.clock_pub):
+                    pub.wait_for_all_acked(Duration(seconds=10))
+                rclpy.shutdown()
+
+        node.create_timer(0.2, stop_when_finished)
+        return [node]
+
+    return spin_nodes(make, ["world", *ros_args])
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,198 @@
+"""The ROS 2 engine's launcher (the project's own ``ros2 launch``): starts the node set as
+separate processes, waits for the run to end, stops everything by PID.
+
+Processes: the recorder, the nest (CAITA), the radio (allocators that talk), the robots in
+groups of ``ros.robots_per_process`` (one EventsExecutor each), and the world, which waits
+for the complete graph before stepping. Children die with the launcher (PR_SET_PDEATHSIG)
+and run on this run's own ROS domain, on loopback only.
+"""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from aita_tools import dds
+from aita_tools.errors import UserError
+from aita_tools.processes import spawn_python, stop
+
+
+@dataclass
+class NodeSet:
+    """The processes of one run, by role."""
+
+    processes: dict[str, subprocess.Popen[bytes]] = field(default_factory=dict)
+    logs: dict[str, Path] = field(default_factory=dict)
+
+    def stop_all(self) -> None:
+        """Stop every process by PID (world first, recorder last so it gets everything)."""
+        for name in sorted(self.processes, key=lambda n: (n == "recorder", n != "world")):
+            stop(self.processes[name])
+
+
+def write_params_file(exp: Any, config_file: Path, path: Path) -> Path:
+    """A ROS 2 parameter file for the run's nodes (``node: ros__parameters: ...``)."""
+    params: dict[str, Any] = {name: {"ros__parameters": {"config_file": str(config_file)}}
+                              for name in ("world", "radio", "nest", "recorder")}
+    for robot in range(exp.run.robots):
+        params[f"robot_{robot}"] = {"ros__parameters": {"config_file": str(config_file), "robot_id": robot}}
+    path.write_text(yaml.safe_dump(params, sort_keys=False))
+    return path
+
+
+def _shm_files() -> set[str]:
+    try:
+        return {f for f in os.listdir("/dev/shm") if "fastrtps" in f or "fastdds" in f}
+    except OSError:
+        return set()
+
+
+def _open_shm_files() -> set[str]:
+    """/dev/shm files some process still has open or mapped."""
+    held = set()
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit():
+            continue
+        try:
+            for line in open(f"/proc/{pid}/maps"):
+                if "/dev/shm/" in line:
+                    held.add(line.rsplit("/dev/shm/", 1)[1].strip())
+            for fd in os.listdir(f"/proc/{pid}/fd"):
+                target = os.readlink(f"/proc/{pid}/fd/{fd}")
+                if target.startswith("/dev/shm/"):
+                    held.add(target[len("/dev/shm/"):])
+        except OSError:
+            continue
+    return held
+
+
+def clean_shm(before: set[str]) -> list[str]:
+    """Remove Fast DDS shared-memory files this run created that nobody holds any more
+    (left behind when a process was killed)."""
+    removed = []
+    held = _open_shm_files()
+    for name in sorted(_shm_files() - before - held):
+        try:
+            os.unlink(f"/dev/shm/{name}")
+            removed.append(name)
+        except OSError:
+            pass
+    return removed
+
+
+def start(exp: Any, out: Path) -> NodeSet:
+    """Start the node set of a run whose folder (config.yaml) is ``out``."""
+    from aita_allocators.algorithms import available
+
+    config = (out / "config.yaml").resolve()
+    params = write_params_file(exp, config, out / "ros_params.yaml")
+    logs = out / "logs"
+    logs.mkdir(exist_ok=True)
+    nodes = NodeSet()
+    ros_args = ["--ros-args", "--params-file", str(params), "--log-level", "warn"]
+
+    def launch(name: str, module: str, *args: str) -> None:
+        log = logs / f"{name}.log"
+        nodes.logs[name] = log
+        handle = log.open("wb")
+        nodes.processes[name] = spawn_python(["-u", "-m", module, "--config", str(config), *args, *ros_args],
+                                             stdout=handle if name != "world" else subprocess.PIPE,
+                                             stderr=handle)
+
+    launch("recorder", "aita_tools.recorder", "--bag", str((out / "bag").resolve()))
+    if exp.run.allocator == "caita":
+        launch("nest", "aita_nest.nest_node")
+    if available()[exp.run.allocator].broadcasts:
+        launch("radio", "aita_sim.ros.radio_node")
+    group = exp.ros.robots_per_process
+    for first in range(0, exp.run.robots, group):
+        last = min(first + group, exp.run.robots) - 1
+        launch(f"robots_{first}-{last}", "aita_allocators.ros.robot_node", "--robots", f"{first}-{last}")
+    launch("world", "aita_sim.ros.world_node")
+    return nodes
+
+
+def _fail(nodes: NodeSet, why: str) -> UserError:
+    tails = []
+    for name, log in nodes.logs.items():
+        if log.exists() and log.stat().st_size:
+            tails.append(f"--- {name}: " + log.read_text(errors="replace")[-600:].strip())
+    return UserError(why + ("\n" + "\n".join(tails) if tails else ""))
+
+
+def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
+    """Run the node set to the end condition; returns the wall time of the stepping."""
+    from tqdm import tqdm
+
+    containment = dds.contain()
+    before = _shm_files()
+    started = time.perf_counter()
+    nodes = start(exp, Path(out))
+    world = nodes.processes["world"]
+    bar = tqdm(total=exp.run.max_steps, unit="step", desc=f"ros {exp.run.allocator} x{exp.run.robots}",
+               disable=not progress, smoothing=0.1)
+    wall = None
+    try:
+        assert world.stdout is not None
+        deadline = time.monotonic() + exp.ros.startup_timeout_s
+        stepping = False
+        for raw in world.stdout:
+            line = raw.decode(errors="replace").strip()
+            if line.startswith("world: graph complete"):
+                stepping = True
+            elif line.startswith("world: step "):
+                step = int(line.split()[2])
+                bar.update(step - bar.n)
+                bar.set_postfix(processed=int(line.split()[4]), refresh=False)
+            elif line.startswith("world: finished"):
+                wall = float(line.rsplit("wall ", 1)[1].split()[0])
+                bar.update(exp.run.max_steps - bar.n if "processed" not in line else 0)
+            if not stepping and time.monotonic() > deadline:
+                raise _fail(nodes, f"the node set did not come up within {exp.ros.startup_timeout_s} s")
+        code = world.wait()
+        if code != 0 or wall is None:
+            raise _fail(nodes, f"the world node stopped with exit code {code}")
+        recorder = nodes.processes["recorder"]
+        try:
+            recorder.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            stop(recorder)
+    finally:
+        bar.close()
+        nodes.stop_all()
+        clean_shm(before)
+        del containment
+    return wall if wall is not None else time.perf_counter() - started
+
+
+def bench_ros(args: Any) -> list[dict[str, Any]]:
+    """``aita bench --engine ros``: steps per second of the node set for 10, 40, 100 robots."""
+    import json
+    import tempfile
+
+    from aita_sim import run_folder
+    from aita_tools.run_command import load_experiment
+
+    sizes = [int(v) for v in args.robots.split(",")] if args.robots else [10, 40, 100]
+    rows = []
+    for robots in sizes:
+        steps = args.steps or 300
+        exp = load_experiment("default.yaml", ["run.target_processed=null"], allocator=args.allocator or "daita",
+                              robots=robots, steps=steps)
+        with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp:
+            out = Path(tmp) / "run"
+            run_folder.prepare(out, exp)
+            wall = run_ros(exp, out, progress=False)
+        row = {"engine": "ros", "robots": robots, "allocator": exp.run.allocator, "steps": steps,
+               "steps_per_s": round(steps / wall, 1), "robot_steps_per_s": round(steps * robots / wall, 1)}
+        rows.append(row)
+        print(json.dumps(row) if args.json else
+              f"    ros {robots:>6} {row['allocator']:>9} {row['steps_per_s']:>10.1f} steps/s "
+              f"{row['robot_steps_per_s']:>12.0f} robot-steps/s", flush=True)
+    return rows

@@ -1,0 +1,131 @@
+"""``recorder``: subscribes raw to the run's topics and writes the rosbag2 MCAP folder.
+
+Messages are written as they arrive, as CDR bytes (no deserialisation), stamped with the
+simulated time of the step they carry. Robot statuses are kept at the status decimation.
+The bag is finalised on SIGINT/SIGTERM, or by itself once the world has announced its last
+step and that step's demand/supply and snapshot are in.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import struct
+import sys
+from pathlib import Path
+from typing import Any
+
+from rclpy.node import Node
+
+from aita_allocators.ros import graph, qos
+from aita_allocators.ros.runtime import load_experiment_file, spin_nodes
+from aita_sim.recording.bag import BagWriter
+
+FINISHED = "/world/finished"
+_STEP = struct.Struct("<I")  # `step` is the first field of every aita_msgs message recorded
+
+
+def message_class(type_name: str) -> Any:
+    """The Python class of 'pkg/msg/Type'."""
+    package, _, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{package}.msg"), name)
+
+
+def step_of(data: bytes) -> int:
+    """The `step` field of a serialised aita_msgs message (after the 4-byte CDR header)."""
+    return _STEP.unpack_from(data, 4)[0]
+
+
+def clock_ns(data: bytes) -> int:
+    """The time of a serialised rosgraph_msgs/Clock."""
+    sec, nanosec = struct.unpack_from("<iI", data, 4)
+    return sec * 1_000_000_000 + nanosec
+
+
+class RecorderNode(Node):
+    """Writes every message of the run's topics to the bag."""
+
+    def __init__(self, config_file: str, bag: str) -> None:
+        super().__init__("recorder")
+        self.declare_parameter("config_file", config_file)
+        self.declare_parameter("bag", bag)
+        exp = load_experiment_file(str(self.get_parameter("config_file").value))
+        self.dt_ns = int(round(exp.run.dt * 1e9))
+        self.status_every = exp.record.status_every
+        topics = graph.recorded_topics(exp.run.robots, exp.run.allocator == "caita")
+        from aita_allocators.algorithms import available
+
+        # What must be in before the bag can close: the world's last step, and the radio's
+        # counts of the step before it when there is a radio.
+        self.final_topics = [(graph.DEMAND_SUPPLY, 0), (graph.SNAPSHOT, 0)]
+        if available()[exp.run.allocator].broadcasts:
+            self.final_topics.append((graph.RADIO_STATS, -1))
+        self.closing: Any = None
+        self.writer = BagWriter(Path(str(self.get_parameter("bag").value)), topics).__enter__()
+        self.final_step: int | None = None
+        self.latest: dict[str, int] = {}
+        self.closed = False
+        for topic, type_name in topics.items():
+            self.create_subscription(message_class(type_name), topic, self._callback(topic, type_name), qos.RECORDER,
+                                     raw=True)
+        from aita_msgs.msg import WorldStep
+
+        self.create_subscription(WorldStep, FINISHED, self._on_finished, qos.LATCHED)
+
+    def _callback(self, topic: str, type_name: str) -> Any:
+        is_clock = type_name == graph.CLOCK_TYPE
+        is_status = type_name == graph.STATUS_TYPE
+
+        def write(data: bytes) -> None:
+            if self.closed:
+                return
+            if is_clock:
+                self.writer.write(topic, clock_ns(data), data)
+                return
+            step = step_of(data)
+            if is_status and step % self.status_every:
+                return
+            self.writer.write(topic, step * self.dt_ns, data)
+            self.latest[topic] = max(step, self.latest.get(topic, -1))
+            if self.final_step is not None:
+                self._maybe_close()
+
+        return write
+
+    def _on_finished(self, msg: Any) -> None:
+        self.final_step = int(msg.step)
+        self._maybe_close()
+
+    def _maybe_close(self) -> None:
+        if self.final_step is None or self.closing is not None:
+            return
+        if any(self.latest.get(t, -1) < self.final_step + offset for t, offset in self.final_topics):
+            return
+        # Messages of other topics sent just before the end (the nest's last counts) may still
+        # be in flight: linger a moment, then close.
+        self.closing = self.create_timer(0.5, self._close_and_stop)
+
+    def _close_and_stop(self) -> None:
+        self.close()
+        import rclpy
+
+        rclpy.shutdown()
+
+    def close(self) -> None:
+        """Finalise the bag (idempotent)."""
+        if not self.closed:
+            self.closed = True
+            self.writer.__exit__(None, None, None)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the recorder; SIGINT/SIGTERM finalise the bag."""
+    argv = sys.argv[1:] if argv is None else argv
+    parser = argparse.ArgumentParser(description="Record a run to a rosbag2 MCAP folder.")
+    parser.add_argument("--config", required=True, help="the run's resolved config.yaml")
+    parser.add_argument("--bag", required=True, help="bag folder to create")
+    args, ros_args = parser.parse_known_args(argv)
+    return spin_nodes(lambda: [RecorderNode(args.config, args.bag)], ["recorder", *ros_args])
+
+
+if __name__ == "__main__":
+    sys.exit(main())
