@@ -57,7 +57,10 @@ class Daita(Allocator[DaitaState]):
         supply = memory.supply(obs.step, self.context.gone_after)
         params: DaitaParams = self.params  # type: ignore[assignment]
         free = ~obs.carrying & obs.active & (obs.step % params.round_period == 0)
-        new = aita_step(state.aita, demand - supply, obs.robot_ids, obs.step, self.rng, params.aita, free)
+        if free.any():
+            new = aita_step(state.aita, demand - supply, obs.robot_ids, obs.step, self.rng, params.aita, free)
+        else:
+            new = state.aita
         memory.note_self(obs.step, new.task, new.state, obs.work_done)
         batch = obs.robot_ids.shape[0]
         decision = Decision(task=new.task, state=new.state, potential=new.potential,

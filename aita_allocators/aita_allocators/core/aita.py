@@ -24,6 +24,9 @@ from aita_allocators.core.random import CounterRandom, Stream
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import NO_TASK, State
 
+# Plain ints for the hot loop (IntEnum attribute access costs a Python call each time).
+_RESTING, _FIRST, _SECOND, _TEMP, _CORE = (int(s) for s in State)
+
 PotentialRule = Literal["corrected", "paper_literal"]
 
 
@@ -88,7 +91,7 @@ def aita_round(current: AitaState, lack: np.ndarray, u_join: np.ndarray, u_choic
     lack_own = lack[np.arange(batch), own]
 
     # RESTING: update potentials, then maybe join one candidate task.
-    resting = state == State.RESTING
+    resting = state == _RESTING
     grown = np.minimum(rho + 1, top) if params.potential_rule == "corrected" else np.maximum(rho + 1, top)
     rho_resting = np.where(lack, grown, 0).astype(rho.dtype)
     candidates = rho_resting == top
@@ -100,23 +103,23 @@ def aita_round(current: AitaState, lack: np.ndarray, u_join: np.ndarray, u_choic
     new_rho[resting] = rho_resting[resting]
     new_rho[join] = 0
     new_task[join] = chosen[join]
-    new_state[join] = State.TEMP_WORKER
+    new_state[join] = _TEMP
 
-    temp = state == State.TEMP_WORKER
-    new_state[temp] = np.where(lack_own[temp], State.CORE_WORKER, State.FIRST_RESERVE)
+    temp = state == _TEMP
+    new_state[temp] = np.where(lack_own[temp], _CORE, _FIRST)
 
-    core = state == State.CORE_WORKER
-    new_state[core] = np.where(lack_own[core], State.CORE_WORKER, State.TEMP_WORKER)
+    core = state == _CORE
+    new_state[core] = np.where(lack_own[core], _CORE, _TEMP)
 
-    first = state == State.FIRST_RESERVE
-    first_next = np.where(u_reserve < params.p_reserve_to_temp, State.TEMP_WORKER, State.SECOND_RESERVE)
-    new_state[first] = np.where(lack_own[first], first_next[first], State.RESTING)
+    first = state == _FIRST
+    first_next = np.where(u_reserve < params.p_reserve_to_temp, _TEMP, _SECOND)
+    new_state[first] = np.where(lack_own[first], first_next[first], _RESTING)
 
-    second = state == State.SECOND_RESERVE
-    new_state[second] = np.where(lack_own[second], State.TEMP_WORKER, State.RESTING)
+    second = state == _SECOND
+    new_state[second] = np.where(lack_own[second], _TEMP, _RESTING)
 
     # A robot that falls back to RESTING forgets its task.
-    to_rest = (new_state == State.RESTING) & ~resting
+    to_rest = (new_state == _RESTING) & ~resting
     new_task[to_rest] = NO_TASK
 
     if active is not None:
@@ -132,7 +135,6 @@ def aita_step(current: AitaState, deficit: np.ndarray, robots: np.ndarray, step:
     tasks = deficit.shape[1]
     u_feedback = rng.uniform(Stream.FEEDBACK, robots, step, tasks) if params.feedback.needs_random else None
     lack = feedback_lack(deficit, params.feedback, u_feedback)
-    u_join = rng.uniform(Stream.AITA_JOIN, robots, step)[:, 0]
-    u_choice = rng.uniform(Stream.AITA_CHOICE, robots, step)[:, 0]
-    u_reserve = rng.uniform(Stream.AITA_RESERVE, robots, step)[:, 0]
-    return aita_round(current, lack, u_join, u_choice, u_reserve, params, active)
+    # One keyed draw of three uniforms: the join coin, the candidate choice, the reserve coin.
+    coins = rng.uniform(Stream.AITA, robots, step, 3)
+    return aita_round(current, lack, coins[:, 0], coins[:, 1], coins[:, 2], params, active)

@@ -25,9 +25,7 @@ class Stream(IntEnum):
     """Independent random streams, one per kind of decision, so adding a draw to one
     decision never shifts the numbers of another."""
 
-    AITA_JOIN = 1
-    AITA_CHOICE = 2
-    AITA_RESERVE = 3
+    AITA = 1
     FEEDBACK = 4
     RND_TASK = 5
     PSI_INIT = 6

@@ -28,9 +28,12 @@ def loop(alloc, observe, robots, steps, lose_reports=0.0, lose_replies=0.0, in_d
     reply = NestReply.nothing(robots)
     work = np.zeros((robots, 3), np.uint32) if work is None else work
     decision = None
+    loop.history = []
     for step in range(steps):
         state, decision = alloc.step(state, observe(step, ids, in_dump=np.full(robots, in_dump), work=work,
                                                      reply=reply))
+        working = decision.state >= State.TEMP_WORKER
+        loop.history.append(np.bincount(decision.task[working], minlength=3))
         reply = NestReply.nothing(robots)
         sent = np.flatnonzero(decision.report & (rng.uniform(size=robots) >= lose_reports))
         if sent.size:
@@ -55,10 +58,9 @@ def test_caita_allocates_the_demand_through_the_nest(make_allocator, observe) ->
 
 def test_caita_still_allocates_when_half_the_legs_are_lost(make_allocator, observe) -> None:
     alloc = make_allocator("caita", 30, demand=(6.0, 4.0, 2.0), report_interval=1)
-    _, _, decision = loop(alloc, observe, 30, 600, lose_reports=0.5, lose_replies=0.5)
-    working = decision.state >= State.TEMP_WORKER
-    counts = np.bincount(decision.task[working], minlength=3)
-    assert np.all(np.abs(counts - np.array([6, 4, 2])) <= 2), counts
+    loop(alloc, observe, 30, 600, lose_reports=0.5, lose_replies=0.5)
+    counts = np.mean(loop.history[-300:], axis=0)
+    assert np.all(np.abs(counts - np.array([6, 4, 2])) <= 1.5), counts
 
 
 def test_a_lost_reply_leaves_the_robot_on_its_last_assignment(make_allocator, observe) -> None:

@@ -9,18 +9,18 @@ from aita_allocators.core.random import CounterRandom, Stream
 
 def test_a_robot_gets_the_same_draw_alone_or_in_a_batch() -> None:
     rng = CounterRandom(7)
-    batch = rng.uniform(Stream.AITA_JOIN, np.arange(100), step=12)[:, 0]
-    alone = rng.uniform(Stream.AITA_JOIN, np.array([42]), step=12)[0, 0]
+    batch = rng.uniform(Stream.AITA, np.arange(100), step=12)[:, 0]
+    alone = rng.uniform(Stream.AITA, np.array([42]), step=12)[0, 0]
     assert batch[42] == alone
 
 
 def test_draws_differ_by_seed_stream_robot_and_step() -> None:
     a = CounterRandom(1)
-    base = a.uniform(Stream.AITA_JOIN, 3, 5)[0]
-    assert base != CounterRandom(2).uniform(Stream.AITA_JOIN, 3, 5)[0]
-    assert base != a.uniform(Stream.AITA_CHOICE, 3, 5)[0]
-    assert base != a.uniform(Stream.AITA_JOIN, 4, 5)[0]
-    assert base != a.uniform(Stream.AITA_JOIN, 3, 6)[0]
+    base = a.uniform(Stream.AITA, 3, 5)[0]
+    assert base != CounterRandom(2).uniform(Stream.AITA, 3, 5)[0]
+    assert base != a.uniform(Stream.FEEDBACK, 3, 5)[0]
+    assert base != a.uniform(Stream.AITA, 4, 5)[0]
+    assert base != a.uniform(Stream.AITA, 3, 6)[0]
 
 
 def test_uniforms_are_uniform() -> None:
