@@ -61,6 +61,21 @@ def _bench(args: argparse.Namespace) -> int:
     return bench_command.main(args)
 
 
+def _lazy(name: str) -> Handler:
+    def handler(args: argparse.Namespace) -> int:
+        from aita_tools import inspect_commands
+
+        return int(getattr(inspect_commands, name)(args))
+
+    return handler
+
+
+def _bag(args: argparse.Namespace) -> int:
+    from aita_tools import inspect_commands
+
+    return inspect_commands.bag_info(args) if args.action == "info" else inspect_commands.bag_play(args)
+
+
 def _model(args: argparse.Namespace) -> int:
     from aita_tools import model_command
 
@@ -84,7 +99,8 @@ def build_parser() -> argparse.ArgumentParser:
     run = add("run", "Run one scenario with the ROS 2 node set or the in-process engine.", _run)
     run.add_argument("config", nargs="?", default="default.yaml",
                      help="experiment config (YAML; a name is looked up in configs/; default: default.yaml)")
-    run.add_argument("--engine", choices=["ros", "inproc"], default="inproc", help="which engine steps the world")
+    run.add_argument("--engine", choices=["ros", "inproc"], default="ros",
+                     help="ros: the ROS 2 node set (default); inproc: the fast in-process engine")
     run.add_argument("--allocator", help="allocator name (caita, daita, gta, psi, rnd, threshold)")
     run.add_argument("--robots", type=int, help="number of robots")
     run.add_argument("--seed", type=int, help="random seed")
@@ -113,14 +129,25 @@ def build_parser() -> argparse.ArgumentParser:
 
     bench_command.add_arguments(bench)
 
-    topic = add("topic", "Inspect live topics (like 'ros2 topic').", _not_yet(5))
+    from aita_tools import inspect_commands as inspect
+
+    topic = add("topic", "Inspect live topics (like 'ros2 topic').", _lazy("topic"))
     topic.add_argument("action", choices=["list", "info", "echo", "hz"])
     topic.add_argument("name", nargs="?", help="topic name")
-    node = add("node", "Inspect live nodes (like 'ros2 node').", _not_yet(5))
+    topic.add_argument("-t", "--show-types", action="store_true", help="list: show types")
+    topic.add_argument("--count", type=int, default=1, help="echo: messages to print")
+    topic.add_argument("--duration", type=float, default=5.0, help="echo/hz: seconds to listen at most")
+    inspect.add_domain_argument(topic)
+    node = add("node", "Inspect live nodes (like 'ros2 node').", _lazy("node_list"))
     node.add_argument("action", choices=["list"])
-    bag = add("bag", "Inspect, replay or recover a recorded bag (like 'ros2 bag').", _not_yet(5))
-    bag.add_argument("action", choices=["info", "play", "recover"])
-    bag.add_argument("bag", help="bag folder")
+    inspect.add_domain_argument(node)
+    bag = add("bag", "Inspect or replay a recorded bag (like 'ros2 bag info|play').", _bag)
+    bag.add_argument("action", choices=["info", "play"])
+    bag.add_argument("bag", help="bag folder, or a run folder")
+    bag.add_argument("--rate", type=float, default=1.0, help="play: speed-up of simulated time")
+    bag.add_argument("--topics", nargs="*", help="play: only these topics")
+    bag.add_argument("--limit", type=int, help="play: stop after this many messages")
+    inspect.add_domain_argument(bag)
 
     smoke = add("smoke", "Start two ROS 2 processes and prove that custom messages and the report service flow.", _smoke)
     smoke.add_argument("--messages", type=int, default=20, help="status messages to exchange")

@@ -131,6 +131,9 @@ def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
     from tqdm import tqdm
 
     containment = dds.contain()
+    (Path(out) / "ros_domain").write_text(f"{containment.domain_id}\n")
+    print(f"ROS domain {containment.domain_id}: inspect the live run with 'aita node list --run {out}'",
+          file=sys.stderr, flush=True)
     before = _shm_files()
     started = time.perf_counter()
     nodes = start(exp, Path(out))

@@ -1,0 +1,142 @@
+"""The ROS 2 node set end to end: real processes and DDS (loopback, this session's domain).
+
+Each allocator's short run through the node set gives exactly the in-process run's summary;
+the bag opens in rosbags; the launcher leaves no process and no shared-memory file behind;
+the inspection commands see the live graph; the recorder finalises its bag on SIGTERM.
+"""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+SHORT = ["--robots", "8", "--steps", "150", "--set", "run.target_processed=null", "--quiet", "--no-figures"]
+
+
+def aita(*args: str, timeout: float = 180) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "aita_tools.cli", *args], capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def shm_files() -> set[str]:
+    return {f for f in os.listdir("/dev/shm") if "fastrtps" in f or "fastdds" in f}
+
+
+def processes_mentioning(text: str) -> list[int]:
+    found = []
+    for pid in os.listdir("/proc"):
+        if pid.isdigit():
+            try:
+                if text in Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace"):
+                    found.append(int(pid))
+            except OSError:
+                continue
+    return found
+
+
+@pytest.mark.parametrize("allocator", ["daita", "caita", "gta", "psi", "rnd", "threshold"])
+def test_ros_run_equals_the_in_process_run(tmp_path: Path, allocator: str) -> None:
+    before = shm_files()
+    ros = aita("run", "--engine", "ros", "--allocator", allocator, *SHORT, "--out", str(tmp_path / "ros"))
+    assert ros.returncode == 0, ros.stderr[-3000:]
+    inproc = aita("run", "--engine", "inproc", "--allocator", allocator, *SHORT, "--out", str(tmp_path / "inproc"))
+    assert inproc.returncode == 0, inproc.stderr[-3000:]
+    a, b = json.loads(ros.stdout), json.loads(inproc.stdout)
+    assert a["engine"] == "ros" and b["engine"] == "inproc"
+    for key in set(a) - {"engine", "wall_s"}:
+        assert a[key] == b[key], (key, a[key], b[key])
+    assert a["steps"] == 150
+    # Nothing of the node set survives the launcher.
+    assert processes_mentioning(str(tmp_path / "ros")) == []
+    assert shm_files() - before == set()
+
+
+def test_the_ros_bag_opens_in_rosbags(tmp_path: Path) -> None:
+    from rosbags.highlevel import AnyReader
+
+    out = tmp_path / "run"
+    assert aita("run", "--engine", "ros", *SHORT, "--out", str(out)).returncode == 0
+    with AnyReader([out / "bag"]) as reader:
+        topics = {c.topic for c in reader.connections}
+        assert {"/clock", "/world/demand_supply", "/world/snapshot", "/radio/stats", "/robot_0/status"} <= topics
+        assert reader.message_count > 150 * 3
+    info = aita("bag", "info", str(out))
+    assert info.returncode == 0 and "/world/demand_supply" in info.stdout and "Count: 151" in info.stdout
+
+
+def test_inspection_commands_see_the_live_node_set(tmp_path: Path) -> None:
+    out = tmp_path / "live"
+    launcher = subprocess.Popen([sys.executable, "-m", "aita_tools.cli", "run", "--engine", "ros", "--robots", "6",
+                                 "--steps", "100000", "--set", "run.target_processed=null", "--quiet",
+                                 "--no-figures", "--out", str(out)], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE)
+    try:
+        deadline = time.monotonic() + 60
+        nodes: list[str] = []
+        while time.monotonic() < deadline:
+            if (out / "ros_domain").is_file():
+                nodes = aita("node", "list", "--run", str(out)).stdout.split()
+                if "/world" in nodes and len(nodes) >= 9:
+                    break
+            time.sleep(0.5)
+        assert {"/world", "/radio", "/recorder"} <= set(nodes) and {f"/robot_{i}" for i in range(6)} <= set(nodes)
+        topics = aita("topic", "list", "-t", "--run", str(out)).stdout
+        assert "/world/step [aita_msgs/msg/WorldStep]" in topics and "/robot_5/inbox" in topics
+        info = aita("topic", "info", "/robot_3/status", "--run", str(out)).stdout
+        assert "Type: aita_msgs/msg/RobotStatus" in info and "Subscription count: 2" in info
+        hz = aita("topic", "hz", "/clock", "--run", str(out), "--duration", "3").stdout
+        assert "average rate:" in hz and float(hz.split()[2]) > 5
+        echo = aita("topic", "echo", "/world/demand_supply", "--run", str(out), "--count", "1").stdout
+        assert "demand:" in echo and "processed:" in echo
+    finally:
+        launcher.send_signal(signal.SIGINT)
+        launcher.wait(timeout=60)
+    assert processes_mentioning(str(out)) == []
+    # Interrupted, the recorder still finalised a readable bag.
+    assert aita("bag", "info", str(out)).returncode == 0
+
+
+def test_the_recorder_finalises_its_bag_on_sigterm(tmp_path: Path, experiment) -> None:
+    import rclpy
+    import yaml
+
+    from aita_allocators.ros import graph, qos
+    from aita_sim.recording import messages
+
+    config = tmp_path / "config.yaml"
+    exp = experiment("run.robots=3")
+    config.write_text(yaml.safe_dump(dict(exp.raw)))
+    recorder = subprocess.Popen([sys.executable, "-m", "aita_tools.recorder", "--config", str(config),
+                                 "--bag", str(tmp_path / "bag")], stderr=subprocess.PIPE)
+    rclpy.init()
+    node = rclpy.create_node("fake_world")
+    from aita_msgs.msg import DemandSupply
+
+    pub = node.create_publisher(DemandSupply, graph.DEMAND_SUPPLY, qos.COUNTERS)
+    try:
+        deadline = time.monotonic() + 30
+        while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.1)
+        for step in range(25):
+            pub.publish(messages.demand_supply(step, 0.1, [1.0, 2.0, 3.0], [0, 1, 2], step))
+        pub.wait_for_all_acked()
+        time.sleep(0.5)
+        recorder.send_signal(signal.SIGTERM)
+        assert recorder.wait(timeout=30) == 0
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        if recorder.poll() is None:
+            recorder.kill()
+    from aita_sim.analysis.summary import read_series
+
+    series = read_series(tmp_path / "bag")
+    assert list(series.steps) == list(range(25))
