@@ -1,7 +1,7 @@
 """The ROS 2 engine's launcher (the project's own ``ros2 launch``): starts the node set as
 separate processes, waits for the run to end, stops everything by PID.
 
-Processes: the recorder, the nest (CAITA), the radio (allocators that talk), the robots in
+Processes: the recorder, the nest, the radio (allocators that talk), the robots in
 groups of ``ros.robots_per_process`` (one EventsExecutor each), and the world, which waits
 for the complete graph before stepping. Children die with the launcher (PR_SET_PDEATHSIG)
 and run on this run's own ROS domain, on loopback only.
@@ -106,8 +106,9 @@ def start(exp: Any, out: Path) -> NodeSet:
                                              stderr=handle)
 
     launch("recorder", "aita_tools.recorder", "--bag", str((out / "bag").resolve()))
-    if exp.run.allocator == "caita":
-        launch("nest", "aita_nest.nest_node")
+    # The nest runs in every run (the information centre is part of the system); only CAITA
+    # robots call it, and the world waits for it only then.
+    launch("nest", "aita_nest.nest_node")
     if available()[exp.run.allocator].broadcasts:
         launch("radio", "aita_sim.ros.radio_node")
     group = exp.ros.robots_per_process

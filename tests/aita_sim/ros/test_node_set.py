@@ -84,10 +84,10 @@ def test_inspection_commands_see_the_live_node_set(tmp_path: Path) -> None:
         while time.monotonic() < deadline:
             if (out / "ros_domain").is_file():
                 nodes = aita("node", "list", "--run", str(out)).stdout.split()
-                if "/world" in nodes and len(nodes) >= 9:
+                if "/world" in nodes and len(nodes) >= 10:
                     break
             time.sleep(0.5)
-        assert {"/world", "/radio", "/recorder"} <= set(nodes) and {f"/robot_{i}" for i in range(6)} <= set(nodes)
+        assert {"/world", "/radio", "/nest", "/recorder"} <= set(nodes) and {f"/robot_{i}" for i in range(6)} <= set(nodes)
         topics = aita("topic", "list", "-t", "--run", str(out)).stdout
         assert "/world/step [aita_msgs/msg/WorldStep]" in topics and "/robot_5/inbox" in topics
         info = aita("topic", "info", "/robot_3/status", "--run", str(out)).stdout
