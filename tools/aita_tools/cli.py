@@ -76,6 +76,12 @@ def _bag(args: argparse.Namespace) -> int:
     return inspect_commands.bag_info(args) if args.action == "info" else inspect_commands.bag_play(args)
 
 
+def _metrics(args: argparse.Namespace) -> int:
+    from aita_tools import metrics_command
+
+    return metrics_command.main(args)
+
+
 def _model(args: argparse.Namespace) -> int:
     from aita_tools import model_command
 
@@ -114,8 +120,10 @@ def build_parser() -> argparse.ArgumentParser:
     from aita_tools import model_command
 
     model_command.add_arguments(model)
-    metrics = add("metrics", "Compute the metrics of a recorded run from its bag.", _not_yet(6))
+    metrics = add("metrics", "Compute every metric of a recorded run from its bag (CSV + JSON).", _metrics)
     metrics.add_argument("bag", help="run folder or bag folder")
+    metrics.add_argument("--out", help="folder for the metric files (default: RUN/metrics)")
+    metrics.add_argument("--target", type=int, help="resources that count as completion (default: the run's)")
     plot = add("plot", "Draw figures of a run (arena snapshot, or a GIF with --gif).", _plot)
     plot.add_argument("target", help="run folder")
     plot.add_argument("--step", type=int, help="snapshot nearest this step (default: the last)")

@@ -35,7 +35,9 @@ class RunSeries:
     belief_error: np.ndarray  # [S] mean over robots of sum_t |belief - truth| (NaN: no belief)
     nest_error: np.ndarray  # [S'] the nest's sum_t |view - truth| (CAITA)
     final: Any = None  # the last WorldSnapshot
-    labour: dict[int, np.ndarray] = field(default_factory=dict)  # step -> robots per task
+    labour_task: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))  # [S, idle + 3 tasks]
+    labour_state: np.ndarray = field(default_factory=lambda: np.zeros((0, 5)))  # [S, AITA states]
+    radio_steps: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))  # [R, step + 5 counts]
 
 
 def read_series(bag: Path) -> RunSeries:
@@ -46,6 +48,8 @@ def read_series(bag: Path) -> RunSeries:
     steps, demand, supply, processed = [], [], [], []
     radio = {"sent": 0, "lost": 0, "out_of_range": 0, "dropped_capacity": 0, "delivered": 0}
     beliefs: dict[int, list[np.ndarray]] = {}
+    doing: dict[int, list[tuple[int, int]]] = {}
+    radio_rows: list[list[int]] = []
     nest: dict[int, np.ndarray] = {}
     final = None
     try:
@@ -61,6 +65,7 @@ def read_series(bag: Path) -> RunSeries:
                 elif topic == topics.RADIO_STATS:
                     for key in radio:
                         radio[key] += int(getattr(msg, key))
+                    radio_rows.append([msg.step] + [int(getattr(msg, key)) for key in radio])
                 elif topic == topics.SNAPSHOT:
                     if final is None or msg.step >= final.step:
                         final = msg
@@ -68,6 +73,7 @@ def read_series(bag: Path) -> RunSeries:
                     nest[msg.step] = np.asarray(msg.demand, np.float64)
                 elif _STATUS.match(topic):
                     beliefs.setdefault(msg.step, []).append(np.asarray(msg.demand_belief, np.float64))
+                    doing.setdefault(msg.step, []).append((int(msg.task), int(msg.state)))
     except BagError:
         raise
     except Exception as error:  # noqa: BLE001 - rosbags raises many kinds for broken files
@@ -85,9 +91,18 @@ def read_series(bag: Path) -> RunSeries:
         rows = rows[~np.isnan(rows)]
         errors.append(rows.mean() if rows.size else np.nan)
     nest_steps = sorted(s for s in nest if s in truth)
+    labour_task = np.zeros((status_steps.size, 4))
+    labour_state = np.zeros((status_steps.size, 5))
+    for row, s in enumerate(status_steps):
+        for task, state in doing[int(s)]:
+            working = state >= 3 and task >= 0
+            labour_task[row, task + 1 if working else 0] += 1
+            labour_state[row, state] += 1
+    radio_steps = np.asarray(sorted(radio_rows), np.float64).reshape(-1, 6)
     return RunSeries(steps=steps_a, demand=demand_a, supply=supply_a, processed=np.asarray(processed)[order],
                      radio=radio, status_steps=status_steps, belief_error=np.asarray(errors),
-                     nest_error=np.asarray([np.abs(nest[s] - truth[s]).sum() for s in nest_steps]), final=final)
+                     nest_error=np.asarray([np.abs(nest[s] - truth[s]).sum() for s in nest_steps]), final=final,
+                     labour_task=labour_task, labour_state=labour_state, radio_steps=radio_steps)
 
 
 def _mean_or_none(values: np.ndarray) -> float | None:

@@ -1,0 +1,31 @@
+"""``aita metrics RUN|BAG``: recompute every metric of a recorded run from its bag."""
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import yaml
+
+from aita_tools.errors import UserError
+
+
+def main(args: argparse.Namespace) -> int:
+    """Write the metric files and print the summary."""
+    from aita_sim.analysis.metrics import metrics_from_bag
+    from aita_sim.analysis.summary import BagError
+
+    target_path = Path(args.bag)
+    bag = target_path / "bag" if (target_path / "bag" / "metadata.yaml").is_file() else target_path
+    run = bag.parent
+    target = args.target
+    if target is None and (run / "config.yaml").is_file():
+        target = yaml.safe_load((run / "config.yaml").read_text()).get("run", {}).get("target_processed")
+    out = Path(args.out) if args.out else run / "metrics"
+    try:
+        summary = metrics_from_bag(bag, out, target)
+    except BagError as error:
+        raise UserError(str(error)) from None
+    print(json.dumps(summary, indent=2))
+    print(f"metrics: {out}")
+    return 0
