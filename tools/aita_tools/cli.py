@@ -82,6 +82,12 @@ def _metrics(args: argparse.Namespace) -> int:
     return metrics_command.main(args)
 
 
+def _sweep(args: argparse.Namespace) -> int:
+    from aita_tools import sweep_command
+
+    return sweep_command.main(args)
+
+
 def _model(args: argparse.Namespace) -> int:
     from aita_tools import model_command
 
@@ -130,8 +136,11 @@ def build_parser() -> argparse.ArgumentParser:
     plot.add_argument("--gif", action="store_true", help="also render an animation of the run")
     plot.add_argument("--fps", type=int, default=10, help="GIF frames per second")
     plot.add_argument("--every", type=int, default=1, help="GIF: use every n-th snapshot")
-    sweep = add("sweep", "Run an experiment grid (allocators x robots x noise x range x seeds).", _not_yet(6))
-    sweep.add_argument("config", help="sweep config (YAML)")
+    sweep = add("sweep", "Run an experiment grid (allocators x robots x noise x range x seeds) on Dask.", _sweep)
+    sweep.add_argument("config", help="experiment config with a sweep section (a name is looked up in configs/)")
+    from aita_tools import sweep_command
+
+    sweep_command.add_arguments(sweep)
     bench = add("bench", "Measure the engines' speed; prints JSON with --json.", _bench)
     from aita_tools import bench_command
 

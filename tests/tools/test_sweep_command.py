@@ -1,0 +1,75 @@
+"""`aita sweep`: grids, validation, Dask local cluster, one failing run, resume."""
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from aita_allocators.core.typed_config import ConfigError
+from aita_sim.sweep import expand
+from aita_tools import config_files
+from aita_tools.paths import CONFIG_DIR
+
+TINY = """
+extends: {default}
+run: {{max_steps: 120, target_processed: null}}
+record: {{status_every: 20, snapshot_every: 60}}
+sweep:
+  seeds: [0, 1]
+  groups:
+    - {{allocators: [daita, rnd], robots: [5]}}
+    - {{allocators: [rnd], robots: [300], arena.scale: [0.05]}}
+"""
+
+
+def sweep(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "aita_tools.cli", "sweep", *args], capture_output=True, text=True,
+                          timeout=600)
+
+
+def test_grids_expand_per_group_and_seed() -> None:
+    base = config_files.load(CONFIG_DIR / "exp1.yaml")
+    points = expand(base)
+    assert len(points) == (2 * 7 + 6 - 2) * 5  # caita/daita x 7 counts, all six at 40 (two already there)
+    assert len({p.name for p in points}) == len(points)
+    noise = expand(config_files.load(CONFIG_DIR / "noise.yaml"))
+    assert {dict(p.settings)["radio.p_noise"] for p in noise} == {0.0, 0.3, 0.7, 0.99}
+
+
+@pytest.mark.parametrize("sweep_section, key", [
+    ({"seeds": [], "groups": [{}]}, "sweep.seeds"),
+    ({"seeds": [0], "groups": [{"robots": 40}]}, "sweep.groups[0].robots"),
+    ({"seeds": [0], "groups": [{}], "repeat": 2}, "sweep.repeat"),
+])
+def test_bad_grids_name_the_key(sweep_section, key) -> None:
+    base = config_files.load(CONFIG_DIR / "default.yaml")
+    with pytest.raises(ConfigError) as error:
+        expand({**base, "sweep": sweep_section})
+    assert error.value.key == key
+
+
+@pytest.mark.slow
+def test_a_sweep_runs_on_a_local_dask_cluster_reports_a_failure_and_resumes(tmp_path: Path) -> None:
+    config = tmp_path / "tiny.yaml"
+    config.write_text(TINY.format(default=CONFIG_DIR / "default.yaml"))
+    out = tmp_path / "sweep"
+    first = sweep(str(config), "--out", str(out), "--workers", "2")
+    assert first.returncode == 1, first.stderr[-2000:]  # 300 robots do not fit a 0.5 m arena
+    rows = list(csv.DictReader((out / "results.csv").open()))
+    assert len(rows) == 6
+    ok = [r for r in rows if r["status"] == "ok"]
+    failed = [r for r in rows if r["status"] == "failed"]
+    assert len(ok) == 4 and len(failed) == 2
+    assert all("could not place the robots" in r["error"] for r in failed)
+    assert {r["allocator"] for r in ok} == {"daita", "rnd"} and all(r["steps"] == "120" for r in ok)
+    done = out / "runs" / ok[0]["name"] / "summary.json"
+    stamp = done.stat().st_mtime_ns
+    again = sweep(str(config), "--out", str(out), "--workers", "2", "--only=-r5-")
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert done.stat().st_mtime_ns == stamp  # finished runs are skipped, not redone
+    rows = json.loads((out / "results.json").read_text())
+    assert len(rows) == 4 and all(r["status"] == "ok" for r in rows)

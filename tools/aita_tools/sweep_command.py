@@ -1,0 +1,142 @@
+"""``aita sweep CONFIG``: run an experiment grid on Dask distributed, resumably.
+
+Every point runs in its own folder ``OUT/runs/<point>/`` (a normal run folder); a point whose
+folder already holds a ``summary.json`` is skipped, so a rerun resumes. By default the runs go
+to a local Dask cluster of worker processes on this machine (loopback only); ``--scheduler
+tcp://HOST:PORT`` sends them to an existing cluster. One failed run does not stop the others:
+it is reported in the results table. At the end ``OUT/results.csv`` and ``results.json`` hold
+one row per run.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import shutil
+import sys
+import time
+import traceback
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from aita_tools import config_files
+from aita_tools.errors import UserError
+from aita_tools.paths import config_path
+
+COLUMNS = ["name", "label", "allocator", "robots", "seed", "status", "completion_step", "processed",
+           "mean_squared_error", "total_distance_m", "task_switches_mean", "perception_error_mean", "steps",
+           "wall_s", "error"]
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``aita sweep``."""
+    parser.add_argument("--engine", choices=["inproc", "ros"], default="inproc", help="engine of every run")
+    parser.add_argument("--out", help="sweep folder (default: runs/sweep-<config name>)")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a config value")
+    parser.add_argument("--workers", type=int, default=2, help="local cluster: worker processes")
+    parser.add_argument("--scheduler", help="address of an existing Dask scheduler, e.g. tcp://10.0.0.5:8786")
+    parser.add_argument("--only", help="run only points whose name contains this text")
+    parser.add_argument("--dry-run", action="store_true", help="list the points and exit")
+
+
+def run_point(config: dict[str, Any], folder: str, engine: str) -> dict[str, Any]:
+    """Run one point into its folder (on a Dask worker); returns its summary."""
+    import os
+
+    from aita_sim import run_folder
+    from aita_sim.config import experiment_from_mapping
+
+    out = Path(folder)
+    done = out / run_folder.SUMMARY
+    if done.is_file():
+        return json.loads(done.read_text())
+    if (out / run_folder.BAG).exists():
+        shutil.rmtree(out / run_folder.BAG)  # an interrupted run: start it again
+    exp = experiment_from_mapping(config)
+    bag = run_folder.prepare(out, exp)
+    if engine == "ros":
+        from aita_tools.launcher import run_ros
+
+        os.environ.pop("ROS_DOMAIN_ID", None)  # each run claims its own domain
+        wall = run_ros(exp, out, progress=False)
+    else:
+        from aita_sim.engine import inproc
+
+        wall = inproc.run(exp, bag, progress=False).wall_s
+    return run_folder.write_summary(out, exp, engine, wall)
+
+
+def _client(args: argparse.Namespace) -> Any:
+    from dask.distributed import Client, LocalCluster
+
+    if args.scheduler:
+        return Client(args.scheduler), None
+    cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address=None, silence_logs=40)
+    return Client(cluster), cluster
+
+
+def main(args: argparse.Namespace) -> int:
+    """Expand, validate, run, tabulate."""
+    from tqdm import tqdm
+
+    from aita_allocators.core.typed_config import ConfigError
+    from aita_sim.sweep import expand, point_config, validate
+
+    path = config_path(args.config)
+    base = config_files.apply_overrides(config_files.load(path), args.set)
+    try:
+        points = expand(base)
+        if args.only:
+            points = [p for p in points if args.only in p.name]
+        validate(base, points)
+    except ConfigError as error:
+        raise UserError(f"config: {error}") from None
+    out = Path(args.out or f"runs/sweep-{Path(path).stem}")
+    if args.dry_run:
+        print("\n".join(p.name for p in points))
+        return 0
+    (out / "runs").mkdir(parents=True, exist_ok=True)
+    (out / "sweep.yaml").write_text(yaml.safe_dump(dict(base), sort_keys=False))
+    started = time.perf_counter()
+    client, cluster = _client(args)
+    rows: dict[str, dict[str, Any]] = {}
+    try:
+        futures = {client.submit(run_point, point_config(base, p), str(out / "runs" / p.name), args.engine,
+                                 key=f"aita-{out.name}-{p.name}", pure=False): p for p in points}
+        from dask.distributed import as_completed
+
+        for future in tqdm(as_completed(futures), total=len(futures), desc="aita sweep", unit="run",
+                           file=sys.stderr):
+            point = futures[future]
+            row: dict[str, Any] = {"name": point.name, "label": point.label(), "allocator": point.allocator,
+                                   "robots": point.robots, "seed": point.seed}
+            row.update({k: v for k, v in point.settings})
+            try:
+                summary = future.result()
+                row.update({k: summary.get(k) for k in COLUMNS if k in summary})
+                row["messages_sent"] = summary.get("messages", {}).get("sent")
+                row["status"] = "ok"
+            except Exception as error:  # noqa: BLE001 - one failed run must not stop the sweep
+                row["status"] = "failed"
+                row["error"] = f"{type(error).__name__}: {error}".replace("\n", " ")[:500]
+                print(f"aita sweep: {point.name} failed: {row['error']}", file=sys.stderr)
+                traceback.clear_frames(error.__traceback__)
+            rows[point.name] = row
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    ordered = [rows[p.name] for p in points]
+    extra = sorted({k for r in ordered for k in r} - set(COLUMNS))
+    with (out / "results.csv").open("w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=COLUMNS + extra)
+        writer.writeheader()
+        writer.writerows(ordered)
+    (out / "results.json").write_text(json.dumps(ordered, indent=2))
+    failed = [r for r in ordered if r["status"] != "ok"]
+    print(f"{len(ordered) - len(failed)} runs ok, {len(failed)} failed, {time.perf_counter() - started:.1f} s; "
+          f"results: {out / 'results.csv'}")
+    return 1 if failed else 0
