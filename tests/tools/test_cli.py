@@ -8,7 +8,7 @@ import pytest
 
 from aita_tools.cli import build_parser
 
-SUBCOMMANDS = ["run", "model", "metrics", "plot", "sweep", "bench", "topic", "node", "bag", "smoke"]
+SUBCOMMANDS = ["run", "model", "metrics", "plot", "sweep", "report", "bench", "topic", "node", "bag", "smoke"]
 
 
 def _aita(*args: str) -> subprocess.CompletedProcess[str]:

@@ -73,3 +73,13 @@ def test_a_sweep_runs_on_a_local_dask_cluster_reports_a_failure_and_resumes(tmp_
     assert done.stat().st_mtime_ns == stamp  # finished runs are skipped, not redone
     rows = json.loads((out / "results.json").read_text())
     assert len(rows) == 4 and all(r["status"] == "ok" for r in rows)
+
+    report = subprocess.run([sys.executable, "-m", "aita_tools.cli", "report", str(out)], capture_output=True,
+                            text=True, timeout=300)
+    assert report.returncode == 0, report.stderr[-2000:]
+    text = (out / "report.md").read_text()
+    assert "| daita x5 | 2 |" in text and "| rnd x5 | 2 |" in text and "## Ranking" in text
+    for name in ("completion", "labour", "demand_vs_workers", "squared_error", "switches", "distance"):
+        figure = out / "figures" / f"{name}.png"
+        assert figure.stat().st_size > 10_000, name
+        assert f"figures/{name}.png" in text

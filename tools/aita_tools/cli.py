@@ -46,6 +46,14 @@ def _plot(args: argparse.Namespace) -> int:
     from aita_tools.figures.arena import animation_from_bag, arena_from_bag
 
     folder = Path(args.target)
+    if (folder / "results.json").is_file():
+        from aita_tools.figures.sweep import plot_sweep
+        from aita_tools.report_command import load_sweep
+
+        rows, config = load_sweep(folder)
+        for figure in plot_sweep(folder, rows, float(config.get("run", {}).get("dt", 0.1))):
+            print(figure)
+        return 0
     bag = folder / "bag"
     if not (bag / "metadata.yaml").is_file():
         raise UserError(f"{folder}: not a run folder (no bag/metadata.yaml)")
@@ -86,6 +94,12 @@ def _sweep(args: argparse.Namespace) -> int:
     from aita_tools import sweep_command
 
     return sweep_command.main(args)
+
+
+def _report(args: argparse.Namespace) -> int:
+    from aita_tools import report_command
+
+    return report_command.main(args)
 
 
 def _model(args: argparse.Namespace) -> int:
@@ -130,8 +144,8 @@ def build_parser() -> argparse.ArgumentParser:
     metrics.add_argument("bag", help="run folder or bag folder")
     metrics.add_argument("--out", help="folder for the metric files (default: RUN/metrics)")
     metrics.add_argument("--target", type=int, help="resources that count as completion (default: the run's)")
-    plot = add("plot", "Draw figures of a run (arena snapshot, or a GIF with --gif).", _plot)
-    plot.add_argument("target", help="run folder")
+    plot = add("plot", "Draw figures of a run (arena, or a GIF with --gif) or of a sweep.", _plot)
+    plot.add_argument("target", help="run folder or sweep folder")
     plot.add_argument("--step", type=int, help="snapshot nearest this step (default: the last)")
     plot.add_argument("--gif", action="store_true", help="also render an animation of the run")
     plot.add_argument("--fps", type=int, default=10, help="GIF frames per second")
@@ -141,6 +155,8 @@ def build_parser() -> argparse.ArgumentParser:
     from aita_tools import sweep_command
 
     sweep_command.add_arguments(sweep)
+    report = add("report", "Write a Markdown report (settings, tables, figures) of a sweep.", _report)
+    report.add_argument("sweep", help="sweep folder")
     bench = add("bench", "Measure the engines' speed; prints JSON with --json.", _bench)
     from aita_tools import bench_command
 

@@ -65,7 +65,11 @@ def run_point(config: dict[str, Any], folder: str, engine: str) -> dict[str, Any
         from aita_sim.engine import inproc
 
         wall = inproc.run(exp, bag, progress=False).wall_s
-    return run_folder.write_summary(out, exp, engine, wall)
+    summary = run_folder.write_summary(out, exp, engine, wall)
+    from aita_sim.analysis.metrics import metrics_from_bag
+
+    metrics_from_bag(bag, out / "metrics", exp.run.target_processed)  # the series the figures need
+    return summary
 
 
 def _client(args: argparse.Namespace) -> Any:
