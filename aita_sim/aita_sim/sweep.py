@@ -44,6 +44,13 @@ def _set(data: dict[str, Any], key: str, value: Any, where: str) -> None:
     node[parts[-1]] = copy.deepcopy(value)
 
 
+def _slug(value: Any) -> str:
+    """A folder-safe rendering of a key or value."""
+    if isinstance(value, (list, tuple)):
+        return "_".join(_slug(v) for v in value)
+    return re.sub(r"[^A-Za-z0-9.]+", "_", str(value)).strip("_")
+
+
 def point_config(base: Mapping[str, Any], point: SweepPoint) -> dict[str, Any]:
     """The full config mapping of one point (without the sweep section)."""
     data = copy.deepcopy(dict(base))
@@ -83,7 +90,7 @@ def expand(base: Mapping[str, Any]) -> list[SweepPoint]:
         for allocator, n, *values in itertools.product(allocators, robots, *(axes[k] for k in keys)):
             settings = tuple(zip(keys, values))
             for seed in seeds:
-                extra = "".join(f"-{re.sub(r'[^A-Za-z0-9.]+', '_', k.split('.')[-1])}{v}" for k, v in settings)
+                extra = "".join(f"-{_slug(k.split('.')[-1])}{_slug(v)}" for k, v in settings)
                 name = f"{allocator}-r{n}{extra}-s{seed}"
                 point = SweepPoint(name=name, allocator=str(allocator), robots=int(n), seed=int(seed),
                                    settings=settings)

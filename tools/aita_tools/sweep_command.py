@@ -39,6 +39,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scheduler", help="address of an existing Dask scheduler, e.g. tcp://10.0.0.5:8786")
     parser.add_argument("--only", help="run only points whose name contains this text")
     parser.add_argument("--dry-run", action="store_true", help="list the points and exit")
+    parser.add_argument("--report", action="store_true", help="write the figures and report.md at the end")
 
 
 def run_point(config: dict[str, Any], folder: str, engine: str) -> dict[str, Any]:
@@ -141,6 +142,10 @@ def main(args: argparse.Namespace) -> int:
         writer.writerows(ordered)
     (out / "results.json").write_text(json.dumps(ordered, indent=2))
     failed = [r for r in ordered if r["status"] != "ok"]
+    if args.report:
+        from aita_tools.report_command import write_report
+
+        print(f"report: {write_report(out)}")
     print(f"{len(ordered) - len(failed)} runs ok, {len(failed)} failed, {time.perf_counter() - started:.1f} s; "
           f"results: {out / 'results.csv'}")
     return 1 if failed else 0
