@@ -19,6 +19,7 @@ from aita_allocators.core.interface import Context
 from aita_allocators.core.random import CounterRandom, Stream
 from aita_allocators.ros import convert, graph, qos
 from aita_allocators.ros.runtime import load_experiment_file, spin_nodes
+from aita_allocators.ros.validate import Rejections, report_problem
 from aita_msgs.msg import DemandSupply, RadioStats, WorldStep
 from aita_msgs.srv import Report
 from aita_sim.radio import Medium, RadioCounts
@@ -41,6 +42,8 @@ class NestNode(Node):
         self.view_pub = self.create_publisher(DemandSupply, graph.NEST_VIEW, qos.COUNTERS)
         self.create_service(Report, graph.REPORT_SERVICE, self._on_report)
         self.step_sub: Any = None
+        self.rejected = Rejections(self.get_logger())
+        self.latest_step = 0
         self._timer = self.create_timer(0.05, self._tick)
 
     def _tick(self) -> None:
@@ -56,6 +59,12 @@ class NestNode(Node):
             self.view_pub.publish(messages.demand_supply(step, self.exp.run.dt, view.demand, view.supply, 0))
 
     def _on_report(self, request: Report.Request, response: Report.Response) -> Report.Response:
+        problem = report_problem(request, self.exp.run.robots, self.latest_step)
+        if problem is not None:
+            self.rejected.drop("report", problem)
+            response.delivered = False
+            return response
+        self.latest_step = int(request.step)
         step, robot = int(request.step), np.array([request.robot_id], np.int64)
         counts = RadioCounts(sent=1)
         response.delivered = False

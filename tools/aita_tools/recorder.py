@@ -18,6 +18,7 @@ from rclpy.node import Node
 
 from aita_allocators.ros import graph, qos
 from aita_allocators.ros.runtime import load_experiment_file, spin_nodes
+from aita_allocators.ros.validate import Rejections, status_problem
 from aita_sim.recording.bag import BagWriter
 
 FINISHED = "/world/finished"
@@ -60,6 +61,9 @@ class RecorderNode(Node):
         if available()[exp.run.allocator].broadcasts:
             self.final_topics.append((graph.RADIO_STATS, -1))
         self.closing: Any = None
+        self.roster = exp.run.robots
+        self.rejected = Rejections(self.get_logger())
+        self.seen: set[tuple[str, int]] = set()
         self.writer = BagWriter(Path(str(self.get_parameter("bag").value)), topics).__enter__()
         self.final_step: int | None = None
         self.latest: dict[str, int] = {}
@@ -74,6 +78,9 @@ class RecorderNode(Node):
     def _callback(self, topic: str, type_name: str) -> Any:
         is_clock = type_name == graph.CLOCK_TYPE
         is_status = type_name == graph.STATUS_TYPE
+        robot = int(topic.split("/")[1].split("_")[1]) if is_status else -1
+        status_cls = message_class(graph.STATUS_TYPE) if is_status else None
+        once = type_name in (graph.DEMAND_SUPPLY_TYPE, graph.SNAPSHOT_TYPE) or is_status
 
         def write(data: bytes) -> None:
             if self.closed:
@@ -81,9 +88,32 @@ class RecorderNode(Node):
             if is_clock:
                 self.writer.write(topic, clock_ns(data), data)
                 return
+            if len(data) < 8:
+                self.rejected.drop(topic, "message too short")
+                return
             step = step_of(data)
             if is_status and step % self.status_every:
                 return
+            if is_status:
+                # Robots' broadcasts are the one thing anyone may publish: check what is recorded.
+                from rclpy.serialization import deserialize_message
+
+                try:
+                    msg = deserialize_message(data, status_cls)
+                except Exception:  # noqa: BLE001 - malformed CDR
+                    self.rejected.drop(topic, "malformed CDR")
+                    return
+                problem = status_problem(msg, self.roster)
+                if problem is None and msg.robot_id != robot:
+                    problem = f"robot_id {msg.robot_id} on robot {robot}'s topic"
+                if problem is not None:
+                    self.rejected.drop(topic, problem)
+                    return
+            if once:
+                if (topic, step) in self.seen:
+                    self.rejected.drop(topic, f"second message for step {step}")
+                    return
+                self.seen.add((topic, step))
             self.writer.write(topic, step * self.dt_ns, data)
             self.latest[topic] = max(step, self.latest.get(topic, -1))
             if self.final_step is not None:

@@ -23,6 +23,7 @@ from aita_allocators.core.interface import Context
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import convert, graph, qos
 from aita_allocators.ros.runtime import load_experiment_file, spin_nodes
+from aita_allocators.ros.validate import Rejections, inbox_problem, sensing_problem
 from aita_msgs.msg import Assignment, RadioPacket, RobotSensing, RobotStatus
 from aita_msgs.srv import Report
 
@@ -49,6 +50,8 @@ class RobotNode(Node):
         self.inbox: dict[int, RadioPacket] = {}
         self.reply: Report.Response | None = None
         self.busy_step: int | None = None
+        self.rejected = Rejections(self.get_logger())
+        self.done_step = -1
         r = self.robot
         self.create_subscription(RobotSensing, graph.sensing_topic(r), self._on_sensing, qos.STATE)
         if self.talks:
@@ -73,10 +76,22 @@ class RobotNode(Node):
             self.assignment_pub = self.create_publisher(Assignment, graph.assignment_topic(self.robot), qos.STATE)
 
     def _on_sensing(self, msg: RobotSensing) -> None:
+        problem = sensing_problem(msg, self.robot)
+        if problem is None and msg.step <= self.done_step:
+            problem = f"step {msg.step} already done"
+        if problem is not None:
+            self.rejected.drop("sensing", problem)
+            return
         self.sensing[int(msg.step)] = msg
         self._try_step(int(msg.step))
 
     def _on_inbox(self, msg: RadioPacket) -> None:
+        problem = inbox_problem(msg, self.robot, self.roster)
+        if problem is None and msg.step <= self.done_step:
+            problem = f"step {msg.step} already done"
+        if problem is not None:
+            self.rejected.drop("inbox", problem)
+            return
         self.inbox[int(msg.step)] = msg
         self._try_step(int(msg.step))
 
@@ -87,6 +102,7 @@ class RobotNode(Node):
             return
         sensing = self.sensing.pop(step)
         inbox = self.inbox.pop(step, None)
+        self.done_step = step
         obs = convert.observation(sensing, inbox, self.reply, self.roster, self.allocator.data_width)
         self.reply = None
         self.state, decision = self.allocator.step(self.state, obs)

@@ -19,6 +19,7 @@ from rclpy.node import Node
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import graph, qos
 from aita_allocators.ros.runtime import load_experiment_file, spin_nodes
+from aita_allocators.ros.validate import Rejections, status_problem
 from aita_msgs.msg import RadioPacket, RadioStats, RobotStatus, WorldStep
 from aita_sim.radio import Medium
 from aita_sim.recording import messages
@@ -42,6 +43,8 @@ class RadioNode(Node):
             self.create_subscription(RobotStatus, graph.status_topic(i), self._on_status, qos.COUNTERS)
         self.step_sub: Any = None
         self.first_seen: dict[int, float] = {}
+        self.rejected = Rejections(self.get_logger())
+        self.delivered_up_to = -1
         self._timer = self.create_timer(0.05, self._tick)
 
     def _tick(self) -> None:
@@ -62,6 +65,12 @@ class RadioNode(Node):
         self._try(int(msg.step))
 
     def _on_status(self, msg: RobotStatus) -> None:
+        problem = status_problem(msg, self.n)
+        if problem is None and msg.step <= self.delivered_up_to:
+            problem = f"step {msg.step} already delivered"
+        if problem is not None:
+            self.rejected.drop("status", problem)
+            return
         step = int(msg.step)
         self.statuses.setdefault(step, {})[int(msg.robot_id)] = msg
         self.first_seen.setdefault(step, time.perf_counter())
@@ -78,6 +87,7 @@ class RadioNode(Node):
 
     def _deliver(self, step: int, timed_out: bool = False) -> None:
         world = self.steps.pop(step)
+        self.delivered_up_to = max(self.delivered_up_to, step)
         heard = self.statuses.pop(step, {})
         self.first_seen.pop(step, None)
         live = np.asarray(world.live, bool)

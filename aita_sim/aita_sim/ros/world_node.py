@@ -25,6 +25,7 @@ from aita_allocators.core.demand import demand_from_work
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import graph, qos
 from aita_allocators.ros.runtime import load_experiment_file, spin_nodes
+from aita_allocators.ros.validate import Rejections, assignment_problem
 from aita_msgs.msg import Assignment, DemandSupply, RobotSensing, WorldSnapshot, WorldStep
 from aita_sim.recording import messages
 from aita_sim.world.model import World
@@ -60,6 +61,7 @@ class WorldNode(Node):
         for i in range(self.n):
             self.create_subscription(Assignment, graph.assignment_topic(i), self._on_assignment, qos.STATE)
         self.answers: dict[int, Assignment] = {}
+        self.rejected = Rejections(self.get_logger())
         self.responsive = np.ones(self.n, bool)
         self.last = {"task": self.world.state.task.copy(), "state": self.world.state.state.copy(),
                      "go_home": np.zeros(self.n, bool)}
@@ -125,7 +127,13 @@ class WorldNode(Node):
             print(f"world: step {k} processed {w.processed()}", flush=True)
 
     def _on_assignment(self, msg: Assignment) -> None:
-        if not self.started or self.finished or msg.step != self.world.state.step:
+        if not self.started or self.finished:
+            return
+        problem = assignment_problem(msg, self.n, self.world.state.step)
+        if problem is not None:
+            if msg.step != self.world.state.step and 0 <= msg.robot_id < self.n:
+                return  # a late duplicate, not an attack
+            self.rejected.drop("assignment", problem)
             return
         self.answers[int(msg.robot_id)] = msg
         if all(i in self.answers for i in np.flatnonzero(self.responsive)):
@@ -156,7 +164,7 @@ class WorldNode(Node):
         self.finished_pub.publish(messages.world_step(s, w.live, self.dt))
         wall = time.perf_counter() - self.wall_started
         print(f"world: finished at step {k}, processed {w.processed()}, {k / max(wall, 1e-9):.1f} steps/s, "
-              f"wall {wall:.3f} s", flush=True)
+              f"rejected {self.rejected.total}, wall {wall:.3f} s", flush=True)
 
     # -------------------------------------------------------------------- viewers (RViz, Foxglove)
 

@@ -140,3 +140,59 @@ def test_the_recorder_finalises_its_bag_on_sigterm(tmp_path: Path, experiment) -
 
     series = read_series(tmp_path / "bag")
     assert list(series.steps) == list(range(25))
+
+
+def test_a_hostile_node_cannot_crash_or_corrupt_a_run(tmp_path: Path) -> None:
+    """Garbage and forged messages on the run's own topics are dropped: the run completes and
+    its summary equals the in-process run's."""
+    import math
+
+    import rclpy
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+    from aita_msgs.msg import Assignment, RadioPacket, RobotSensing, RobotStatus
+    from aita_msgs.srv import Report
+
+    out = tmp_path / "ros"
+    args = ["--robots", "6", "--steps", "400", "--set", "run.target_processed=null", "--quiet", "--no-figures"]
+    launcher = subprocess.Popen([sys.executable, "-m", "aita_tools.cli", "run", "--engine", "ros", *args,
+                                 "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not (out / "ros_domain").is_file() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=int((out / "ros_domain").read_text()))
+    node = rclpy.create_node("hostile", context=context)
+    q = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+    pubs = {"assign": node.create_publisher(Assignment, "/robot_0/assignment", q),
+            "status": node.create_publisher(RobotStatus, "/robot_1/status", q),
+            "sense": node.create_publisher(RobotSensing, "/robot_2/sensing", q),
+            "inbox": node.create_publisher(RadioPacket, "/robot_3/inbox", q)}
+    client = node.create_client(Report, "/nest/report")
+    sent = 0
+    try:
+        while launcher.poll() is None and time.monotonic() < deadline + 120:
+            pubs["assign"].publish(Assignment(step=sent, robot_id=999, task=7, state=9))
+            nan = RobotStatus(step=sent, robot_id=1)
+            nan.pose.x = math.nan
+            pubs["status"].publish(nan)
+            pubs["status"].publish(RobotStatus(step=sent, robot_id=4000))
+            wrong = RobotSensing(step=sent, robot_id=5)
+            pubs["sense"].publish(wrong)
+            pubs["inbox"].publish(RadioPacket(step=sent, receiver_id=0, delivered=True))
+            if client.service_is_ready():
+                client.call_async(Report.Request(step=0, robot_id=65000, task=100))
+            sent += 1
+            time.sleep(0.01)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+    stdout, stderr = launcher.communicate(timeout=60)
+    assert launcher.returncode == 0, stderr[-3000:]
+    assert sent > 20
+    inproc = aita("run", "--engine", "inproc", *args, "--out", str(tmp_path / "inproc"))
+    a, b = json.loads(stdout), json.loads(inproc.stdout)
+    for key in set(a) - {"engine", "wall_s"}:
+        assert a[key] == b[key], (key, a[key], b[key])
+    logs = "".join(p.read_text() for p in (out / "logs").glob("*.log"))
+    assert "dropped assignment" in logs and "dropped status" in logs and "dropped sensing" in logs

@@ -1,0 +1,110 @@
+"""Checks every node applies to what it receives: a forged or malformed message is dropped
+and counted, never allowed to crash a node or corrupt a belief.
+
+Each check returns None when the message is acceptable, else the reason it is not.
+"""
+from __future__ import annotations
+
+import math
+from collections import Counter
+from typing import Any
+
+from aita_allocators.core.vocabulary import N_STATES, N_TASKS, NO_TASK
+
+
+def _task_ok(task: int) -> bool:
+    return NO_TASK <= int(task) < N_TASKS
+
+
+def _state_ok(state: int) -> bool:
+    return 0 <= int(state) < N_STATES
+
+
+def _finite(*values: float) -> bool:
+    return all(math.isfinite(float(v)) for v in values)
+
+
+def status_problem(msg: Any, roster: int, step: int | None = None) -> str | None:
+    """A RobotStatus (broadcast): ids in the roster, task/state in range, finite pose,
+    consistent gossip arrays, the expected step."""
+    if not 0 <= msg.robot_id < roster:
+        return f"robot_id {msg.robot_id} not in the roster"
+    if step is not None and msg.step != step:
+        return f"step {msg.step}, expected {step}"
+    if not _task_ok(msg.task) or not _state_ok(msg.state):
+        return "task or state out of range"
+    if not _finite(msg.pose.x, msg.pose.y, msg.pose.theta):
+        return "pose not finite"
+    n = len(msg.known_ids)
+    if not (len(msg.known_tasks) == len(msg.known_states) == len(msg.known_heard_step) == n
+            and len(msg.known_work) == 3 * n):
+        return "gossip arrays of different lengths"
+    if n and (max(msg.known_ids) >= roster or len(set(msg.known_ids)) != n):
+        return "gossip names robots outside the roster, or twice"
+    if n and (min(msg.known_tasks) < NO_TASK or max(msg.known_tasks) >= N_TASKS or max(msg.known_states) >= N_STATES):
+        return "gossip task or state out of range"
+    if n and max(msg.known_heard_step) > msg.step:
+        return "gossip heard in the future"
+    return None
+
+
+def assignment_problem(msg: Any, roster: int, step: int) -> str | None:
+    """An Assignment for the world: the robot exists, the step is the current one."""
+    if not 0 <= msg.robot_id < roster:
+        return f"robot_id {msg.robot_id} not in the roster"
+    if msg.step != step:
+        return f"step {msg.step}, expected {step}"
+    if not _task_ok(msg.task) or not _state_ok(msg.state):
+        return "task or state out of range"
+    return None
+
+
+def report_problem(request: Any, roster: int, latest_step: int) -> str | None:
+    """A CAITA report: the robot exists, the step does not go back in time, values in range."""
+    if not 0 <= request.robot_id < roster:
+        return f"robot_id {request.robot_id} not in the roster"
+    if request.step < latest_step:
+        return f"step {request.step} before {latest_step}"
+    if not _task_ok(request.task) or not _state_ok(request.state):
+        return "task or state out of range"
+    if any(int(p) > 3 for p in request.potentials):
+        return "potential out of range"
+    return None
+
+
+def sensing_problem(msg: Any, robot: int) -> str | None:
+    """The world's sensing for a robot: addressed to it, finite pose."""
+    if msg.robot_id != robot:
+        return f"addressed to robot {msg.robot_id}"
+    if not _finite(msg.pose.x, msg.pose.y, msg.pose.theta):
+        return "pose not finite"
+    return None
+
+
+def inbox_problem(msg: Any, robot: int, roster: int) -> str | None:
+    """A radio packet for a robot: addressed to it, a valid status inside."""
+    if msg.receiver_id != robot:
+        return f"addressed to robot {msg.receiver_id}"
+    if msg.delivered:
+        return status_problem(msg.status, roster)
+    return None
+
+
+class Rejections:
+    """Counts of dropped messages by reason (logged by the node, never raised)."""
+
+    def __init__(self, logger: Any) -> None:
+        self.logger = logger
+        self.counts: Counter[str] = Counter()
+
+    def drop(self, what: str, reason: str) -> None:
+        """Count one dropped message; log the first of each kind."""
+        key = f"{what}: {reason.split(' ')[0]}"
+        self.counts[key] += 1
+        if self.counts[key] == 1:
+            self.logger.warn(f"dropped {what}: {reason}")
+
+    @property
+    def total(self) -> int:
+        """Messages dropped so far."""
+        return sum(self.counts.values())

@@ -1,0 +1,64 @@
+"""Validators never raise, accept what the system itself sends, and reject forgeries."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from aita_allocators.ros.validate import assignment_problem, inbox_problem, report_problem, status_problem
+from aita_msgs.msg import Assignment, RadioPacket, RobotStatus
+from aita_msgs.srv import Report
+
+ROSTER = 10
+
+
+def good_status(step: int = 5) -> RobotStatus:
+    msg = RobotStatus(step=step, robot_id=3, task=1, state=4)
+    msg.known_ids, msg.known_tasks, msg.known_states = [3, 4], [1, -1], [4, 0]
+    msg.known_work, msg.known_heard_step = [1, 0, 0, 2, 0, 0], [5, 2]
+    return msg
+
+
+def test_what_the_system_sends_is_accepted() -> None:
+    assert status_problem(good_status(), ROSTER) is None
+    assert assignment_problem(Assignment(step=7, robot_id=9, task=-1, state=0), ROSTER, 7) is None
+    assert report_problem(Report.Request(step=7, robot_id=0, task=2, state=3), ROSTER, 7) is None
+    assert inbox_problem(RadioPacket(step=6, receiver_id=2, delivered=True, status=good_status()), 2, ROSTER) is None
+
+
+def test_forgeries_are_named() -> None:
+    bad = good_status()
+    bad.robot_id = 99
+    assert "roster" in status_problem(bad, ROSTER)
+    bad = good_status()
+    bad.pose.x = math.nan
+    assert "finite" in status_problem(bad, ROSTER)
+    bad = good_status()
+    bad.known_work = [1, 2]
+    assert "lengths" in status_problem(bad, ROSTER)
+    bad = good_status()
+    bad.known_heard_step = [5, 9]
+    assert "future" in status_problem(bad, ROSTER)
+    assert "expected" in assignment_problem(Assignment(step=6, robot_id=1), ROSTER, 7)
+    assert "before" in report_problem(Report.Request(step=3, robot_id=1), ROSTER, 7)
+    assert "addressed" in inbox_problem(RadioPacket(receiver_id=1), 2, ROSTER)
+
+
+@settings(max_examples=300, deadline=None)
+@given(robot=st.integers(0, 65535), step=st.integers(0, 2**32 - 1), task=st.integers(-128, 127),
+       state=st.integers(0, 255), x=st.floats(allow_nan=True, allow_infinity=True),
+       ids=st.lists(st.integers(0, 65535), max_size=12), extra=st.integers(0, 3))
+def test_random_statuses_never_crash_the_check(robot, step, task, state, x, ids, extra) -> None:
+    msg = RobotStatus(step=step, robot_id=robot, task=task, state=state)
+    msg.pose.x = x
+    msg.known_ids = ids
+    msg.known_tasks = [0] * len(ids)
+    msg.known_states = [0] * len(ids)
+    msg.known_work = [0] * (3 * len(ids) + extra)
+    msg.known_heard_step = [0] * len(ids)
+    problem = status_problem(msg, ROSTER)
+    valid = (robot < ROSTER and -1 <= task < 3 and state < 5 and math.isfinite(x) and extra == 0
+             and (not ids or (max(ids) < ROSTER and len(set(ids)) == len(ids))))
+    assert (problem is None) == valid, problem
