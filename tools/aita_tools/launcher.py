@@ -9,8 +9,10 @@ and run on this run's own ROS domain, on loopback only.
 from __future__ import annotations
 
 import os
+import queue
 import subprocess
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -142,11 +144,29 @@ def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
     bar = tqdm(total=exp.run.max_steps, unit="step", desc=f"ros {exp.run.allocator} x{exp.run.robots}",
                disable=not progress, smoothing=0.1)
     wall = None
-    try:
+    lines: queue.Queue[bytes | None] = queue.Queue()
+
+    def pump() -> None:
         assert world.stdout is not None
+        for raw in world.stdout:
+            lines.put(raw)
+        lines.put(None)
+
+    threading.Thread(target=pump, daemon=True).start()
+    # The world prints a line every 100 steps; silence this long means the node set is stuck.
+    stall_s = max(exp.ros.startup_timeout_s, 20 * exp.ros.step_timeout_s)
+    try:
         deadline = time.monotonic() + exp.ros.startup_timeout_s
         stepping = False
-        for raw in world.stdout:
+        while True:
+            try:
+                raw = lines.get(timeout=stall_s if stepping else max(0.1, deadline - time.monotonic()))
+            except queue.Empty:
+                if stepping:
+                    raise _fail(nodes, f"the node set made no progress for {stall_s:.0f} s") from None
+                raise _fail(nodes, f"the node set did not come up within {exp.ros.startup_timeout_s} s") from None
+            if raw is None:
+                break
             line = raw.decode(errors="replace").strip()
             if line.startswith("world: graph complete"):
                 stepping = True
@@ -157,8 +177,6 @@ def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
             elif line.startswith("world: finished"):
                 wall = float(line.rsplit("wall ", 1)[1].split()[0])
                 bar.update(exp.run.max_steps - bar.n if "processed" not in line else 0)
-            if not stepping and time.monotonic() > deadline:
-                raise _fail(nodes, f"the node set did not come up within {exp.ros.startup_timeout_s} s")
         code = world.wait()
         if code != 0 or wall is None:
             raise _fail(nodes, f"the world node stopped with exit code {code}")

@@ -196,3 +196,46 @@ def test_a_hostile_node_cannot_crash_or_corrupt_a_run(tmp_path: Path) -> None:
         assert a[key] == b[key], (key, a[key], b[key])
     logs = "".join(p.read_text() for p in (out / "logs").glob("*.log"))
     assert "dropped assignment" in logs and "dropped status" in logs and "dropped sensing" in logs
+
+
+def test_two_runs_at_once_never_see_each_other(tmp_path: Path) -> None:
+    """Each run claims its own ROS domain; run side by side, both give their own in-process
+    summaries (a crossed topic would change the numbers or stall the lock step)."""
+    before = shm_files()
+    args = ["run", "--engine", "ros", "--robots", "5", "--steps", "150", "--set", "run.target_processed=null",
+            "--quiet", "--no-figures"]
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}  # as from a fresh shell
+    runs = {seed: subprocess.Popen([sys.executable, "-m", "aita_tools.cli", *args, "--seed", str(seed),
+                                    "--out", str(tmp_path / f"ros{seed}")], stdout=subprocess.PIPE,
+                                   stderr=subprocess.PIPE, text=True, env=env) for seed in (1, 2)}
+    results = {seed: p.communicate(timeout=300) for seed, p in runs.items()}
+    domains = {(tmp_path / f"ros{seed}" / "ros_domain").read_text() for seed in runs}
+    assert len(domains) == 2
+    for seed, (stdout, stderr) in results.items():
+        assert runs[seed].returncode == 0, stderr[-2000:]
+        inproc = aita(*args, "--engine", "inproc", "--seed", str(seed), "--out", str(tmp_path / f"in{seed}"))
+        a, b = json.loads(stdout), json.loads(inproc.stdout)
+        assert {k: a[k] for k in a if k not in ("engine", "wall_s")} == {k: b[k] for k in b
+                                                                          if k not in ("engine", "wall_s")}
+    assert shm_files() - before == set()
+
+
+def test_a_failed_start_leaves_nothing_behind(tmp_path: Path) -> None:
+    """A node that dies at start (here: a config file the nodes cannot read) makes the launcher
+    report the failure and stop every other process."""
+    import yaml
+
+    from aita_sim import run_folder
+    from aita_tools.errors import UserError
+    from aita_tools.launcher import run_ros
+    from aita_tools.run_command import load_experiment
+
+    before = shm_files()
+    exp = load_experiment("default.yaml", ["run.robots=4", "run.max_steps=50", "ros.startup_timeout_s=20"])
+    out = tmp_path / "broken"
+    run_folder.prepare(out, exp)
+    (out / "config.yaml").write_text(yaml.safe_dump({"run": {"robots": "four"}}))
+    with pytest.raises(UserError, match="world node stopped|did not come up"):
+        run_ros(exp, out, progress=False)
+    assert processes_mentioning(str(out)) == []
+    assert shm_files() - before == set()
