@@ -21,13 +21,6 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
 
 
-def _not_yet(issue: int) -> Handler:
-    def handler(args: argparse.Namespace) -> int:
-        raise UserError(f"'aita {args.command}' is not available yet (planned in issue {issue})")
-
-    return handler
-
-
 def _smoke(args: argparse.Namespace) -> int:
     from aita_tools import smoke
 
