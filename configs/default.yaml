@@ -53,6 +53,8 @@ robot:
   # Wandering: a waypoint is replaced when reached (m) or after this many steps.
   waypoint_reached: 0.1
   waypoint_timeout: 400
+  # Rounds of pushing overlapping robots apart per step.
+  contact_passes: 4
 
 radio:
   # Probability that a transmission is lost (experiments: 0.3).
@@ -87,6 +89,8 @@ ros:
   step_timeout_s: 2.0
   # Seconds to wait for the node graph to come up.
   startup_timeout_s: 60.0
+  # Steps between two frames on /world/poses and /world/markers (RViz, Foxglove).
+  viewer_every: 10
 
 # AITA, shared by CAITA (the nest runs it), DAITA and the abstract model.
 aita:

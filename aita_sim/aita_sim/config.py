@@ -68,11 +68,14 @@ class RosParams:
     step_timeout_s: float
     # Seconds to wait for the whole node graph to come up.
     startup_timeout_s: float
+    # Steps between two frames for the viewers' topics.
+    viewer_every: int
 
     def validate(self, prefix: str) -> None:
         require(self.robots_per_process >= 1, sub(prefix, "robots_per_process"), "must be >= 1")
         require(self.step_timeout_s > 0, sub(prefix, "step_timeout_s"), "must be > 0")
         require(self.startup_timeout_s > 0, sub(prefix, "startup_timeout_s"), "must be > 0")
+        require(self.viewer_every >= 1, sub(prefix, "viewer_every"), "must be >= 1 step")
 
 
 @dataclass(frozen=True)

@@ -40,10 +40,9 @@ class WorldNode(Node):
     def __init__(self, config_file: str) -> None:
         super().__init__("world")
         self.declare_parameter("config_file", config_file)
-        self.declare_parameter("viewer_every", 10)
         exp = load_experiment_file(str(self.get_parameter("config_file").value))
         self.exp = exp
-        self.viewer_every = int(self.get_parameter("viewer_every").value)
+        self.viewer_every = exp.ros.viewer_every
         self.n = exp.run.robots
         self.dt = exp.run.dt
         self.world = World(exp.world, self.n, CounterRandom(exp.run.seed))

@@ -26,7 +26,6 @@ RAW, DUMPED, IN_TRANSIT, PROCESSED = 0, 1, 2, 3
 PICK_STAGE = np.array([RAW, DUMPED, IN_TRANSIT])
 SEARCH_AREA = np.array([FORAGE, DUMP, TRANSIT])
 DROP_AREA = np.array([DUMP, TRANSIT, WASTE])
-_CONTACT_PASSES = 4
 
 
 @dataclass
@@ -258,7 +257,7 @@ class World:
         """Robots are rigid discs in a closed box: separate overlaps, clamp to the walls."""
         s, r, a = self.state, self.params.robot.radius, self.arena
         ids = np.flatnonzero(s.active)
-        for _ in range(_CONTACT_PASSES):
+        for _ in range(self.params.robot.contact_passes):
             pos = s.pos[ids]
             i, j, d = close_pairs(pos, 2 * r)
             if i.size == 0:

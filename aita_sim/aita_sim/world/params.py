@@ -27,11 +27,14 @@ class RobotParams:
     waypoint_timeout: int
     # A waypoint closer than this is reached (metres).
     waypoint_reached: float
+    # Rounds of pushing overlapping robots apart per step (more: stiffer crowds, slower steps).
+    contact_passes: int
 
     def validate(self, prefix: str) -> None:
         for name in ("radius", "wheel_base", "max_speed", "sensor_range", "pickup_radius", "waypoint_reached"):
             require(getattr(self, name) > 0, sub(prefix, name), "must be > 0")
         require(self.waypoint_timeout >= 1, sub(prefix, "waypoint_timeout"), "must be >= 1 step")
+        require(self.contact_passes >= 1, sub(prefix, "contact_passes"), "must be >= 1")
 
 
 @dataclass(frozen=True)
