@@ -113,10 +113,16 @@ def start(exp: Any, out: Path) -> NodeSet:
     launch("nest", "aita_nest.nest_node")
     if available()[exp.run.allocator].broadcasts:
         launch("radio", "aita_sim.ros.radio_node")
+    # Robots scheduled to fail get a process of their own, so killing it kills only them.
+    doomed = sorted(set(exp.world.faults.fail_robots)) if exp.world.faults.fail_at is not None else []
+    for robot in doomed:
+        launch(f"robot_{robot}", "aita_allocators.ros.robot_node", "--robots", str(robot))
+    others = [r for r in range(exp.run.robots) if r not in doomed]
     group = exp.ros.robots_per_process
-    for first in range(0, exp.run.robots, group):
-        last = min(first + group, exp.run.robots) - 1
-        launch(f"robots_{first}-{last}", "aita_allocators.ros.robot_node", "--robots", f"{first}-{last}")
+    for start_at in range(0, len(others), group):
+        ids = others[start_at:start_at + group]
+        launch(f"robots_{ids[0]}-{ids[-1]}", "aita_allocators.ros.robot_node", "--robots",
+               ",".join(str(r) for r in ids))
     launch("world", "aita_sim.ros.world_node")
     return nodes
 
@@ -174,6 +180,12 @@ def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
                 step = int(line.split()[2])
                 bar.update(step - bar.n)
                 bar.set_postfix(processed=int(line.split()[4]), refresh=False)
+            elif line.startswith("world: robots failed"):
+                # faults.fail_at: the robots break down for real, their processes killed.
+                for robot in line.split(":", 2)[2].split():
+                    process = nodes.processes.get(f"robot_{robot}")
+                    if process is not None and process.poll() is None:
+                        process.kill()
             elif line.startswith("world: finished"):
                 wall = float(line.rsplit("wall ", 1)[1].split()[0])
                 bar.update(exp.run.max_steps - bar.n if "processed" not in line else 0)

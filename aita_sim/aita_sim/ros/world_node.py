@@ -91,7 +91,7 @@ class WorldNode(Node):
                 self._publish_step()
             return
         if time.perf_counter() - self.waiting_since > self.exp.ros.step_timeout_s:
-            silent = [i for i in np.flatnonzero(self.responsive) if i not in self.answers]
+            silent = [i for i in np.flatnonzero(self._expected()) if i not in self.answers]
             if silent:
                 self.get_logger().warn(f"step {self.world.state.step}: robots {silent} unresponsive, going on")
                 self.responsive[silent] = False
@@ -135,13 +135,23 @@ class WorldNode(Node):
             self.rejected.drop("assignment", problem)
             return
         self.answers[int(msg.robot_id)] = msg
-        if all(i in self.answers for i in np.flatnonzero(self.responsive)):
+        if all(i in self.answers for i in np.flatnonzero(self._expected())):
             self._advance()
+
+    def _expected(self) -> np.ndarray:
+        """Robots whose answer the step waits for: responsive and not broken down."""
+        return self.responsive & ~self.world.state.failed
 
     def _advance(self) -> None:
         for i, a in self.answers.items():
             self.last["task"][i], self.last["state"][i], self.last["go_home"][i] = a.task, a.state, a.go_home
+        failed_before = self.world.state.failed.copy()
         self.world.step(self.last["task"], self.last["state"], self.last["go_home"])
+        broken = np.flatnonzero(self.world.state.failed & ~failed_before)
+        if broken.size:
+            # The launcher kills these robots' processes on this line (faults.fail_at).
+            print(f"world: robots failed at step {self.world.state.step - 1}: "
+                  f"{' '.join(str(i) for i in broken)}", flush=True)
         if self._done():
             self._finish()
         else:

@@ -239,3 +239,27 @@ def test_a_failed_start_leaves_nothing_behind(tmp_path: Path) -> None:
         run_ros(exp, out, progress=False)
     assert processes_mentioning(str(out)) == []
     assert shm_files() - before == set()
+
+
+def test_robots_killed_mid_run_leave_a_run_that_completes_like_in_process(tmp_path: Path) -> None:
+    """faults.fail_at kills the failing robots' processes with SIGKILL; the world stops waiting
+    for them, the others count them gone, the run completes and equals the in-process run."""
+    args = ["--robots", "6", "--steps", "400", "--set", "run.target_processed=null", "--set", "faults.fail_at=150",
+            "--set", "faults.fail_robots=[2, 4]", "--set", "run.gone_after=100", "--quiet", "--no-figures"]
+    before = shm_files()
+    ros = aita("run", "--engine", "ros", *args, "--out", str(tmp_path / "ros"))
+    assert ros.returncode == 0, ros.stderr[-3000:]
+    inproc = aita("run", "--engine", "inproc", *args, "--out", str(tmp_path / "inproc"))
+    a, b = json.loads(ros.stdout), json.loads(inproc.stdout)
+    for key in set(a) - {"engine", "wall_s"}:
+        assert a[key] == b[key], (key, a[key], b[key])
+    assert a["steps"] == 400
+    assert (tmp_path / "ros" / "logs" / "robot_2.log").is_file()  # they had processes of their own
+    assert processes_mentioning(str(tmp_path / "ros")) == []
+    assert shm_files() - before == set()  # the killed processes' shared memory was cleaned
+    from rosbags.highlevel import AnyReader
+
+    with AnyReader([tmp_path / "ros" / "bag"]) as reader:
+        steps = [reader.deserialize(raw, c.msgtype).step for c, _, raw in reader.messages()
+                 if c.topic == "/robot_2/status"]
+    assert steps and max(steps) == 150  # the bag shows robot 2 falling silent at its failure
