@@ -74,7 +74,9 @@ def _lazy(name: str) -> Handler:
 def _bag(args: argparse.Namespace) -> int:
     from aita_tools import inspect_commands
 
-    return inspect_commands.bag_info(args) if args.action == "info" else inspect_commands.bag_play(args)
+    actions = {"info": inspect_commands.bag_info, "play": inspect_commands.bag_play,
+               "recover": inspect_commands.bag_recover}
+    return int(actions[args.action](args))
 
 
 def _metrics(args: argparse.Namespace) -> int:
@@ -167,12 +169,13 @@ def build_parser() -> argparse.ArgumentParser:
     node = add("node", "Inspect live nodes (like 'ros2 node').", _lazy("node_list"))
     node.add_argument("action", choices=["list"])
     inspect.add_domain_argument(node)
-    bag = add("bag", "Inspect or replay a recorded bag (like 'ros2 bag info|play').", _bag)
-    bag.add_argument("action", choices=["info", "play"])
+    bag = add("bag", "Inspect, replay or recover a recorded bag (like 'ros2 bag info|play').", _bag)
+    bag.add_argument("action", choices=["info", "play", "recover"])
     bag.add_argument("bag", help="bag folder, or a run folder")
     bag.add_argument("--rate", type=float, default=1.0, help="play: speed-up of simulated time")
     bag.add_argument("--topics", nargs="*", help="play: only these topics")
     bag.add_argument("--limit", type=int, help="play: stop after this many messages")
+    bag.add_argument("--out", help="recover: folder for the recovered bag (default: BAG-recovered)")
     inspect.add_domain_argument(bag)
 
     smoke = add("smoke", "Start two ROS 2 processes and prove that custom messages and the report service flow.", _smoke)

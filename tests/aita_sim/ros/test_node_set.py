@@ -263,3 +263,52 @@ def test_robots_killed_mid_run_leave_a_run_that_completes_like_in_process(tmp_pa
         steps = [reader.deserialize(raw, c.msgtype).step for c, _, raw in reader.messages()
                  if c.topic == "/robot_2/status"]
     assert steps and max(steps) == 150  # the bag shows robot 2 falling silent at its failure
+
+
+def test_a_bag_cut_by_sigkill_is_recovered(tmp_path: Path, experiment) -> None:
+    """SIGKILL leaves no metadata.yaml and no MCAP summary; `aita bag recover` salvages every
+    complete chunk (all but at most the last)."""
+    import numpy as np
+    import rclpy
+    import yaml
+    from rosbags.highlevel import AnyReader
+
+    from aita_allocators.ros import graph, qos
+    from aita_msgs.msg import WorldSnapshot
+
+    config = tmp_path / "config.yaml"
+    config.write_text(yaml.safe_dump(dict(experiment("run.robots=2").raw)))
+    bag = tmp_path / "bag"
+    recorder = subprocess.Popen([sys.executable, "-m", "aita_tools.recorder", "--config", str(config),
+                                 "--bag", str(bag)], stderr=subprocess.PIPE)
+    rclpy.init()
+    node = rclpy.create_node("fake_world_big")
+    pub = node.create_publisher(WorldSnapshot, graph.SNAPSHOT, qos.COUNTERS)
+    before = shm_files()
+    try:
+        deadline = time.monotonic() + 30
+        while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.1)
+        for step in range(120):  # ~20 kB each: several 1 MiB chunks
+            snap = WorldSnapshot(step=step)
+            snap.resource_x = np.random.default_rng(step).uniform(size=2500).astype(np.float32)
+            snap.resource_y = snap.resource_x
+            snap.resource_stage = np.zeros(2500, np.uint8)
+            pub.publish(snap)
+        pub.wait_for_all_acked()
+        time.sleep(1.0)
+        recorder.kill()
+        recorder.wait(timeout=10)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    assert not (bag / "metadata.yaml").exists()
+    assert aita("bag", "info", str(bag)).returncode == 2  # a clear error, not a traceback
+    result = aita("bag", "recover", str(bag))
+    assert result.returncode == 0, result.stderr
+    with AnyReader([tmp_path / "bag-recovered"]) as reader:
+        steps = [reader.deserialize(raw, c.msgtype).step for c, _, raw in reader.messages()]
+    assert len(steps) >= 60 and steps == sorted(steps) and steps[0] == 0
+    from aita_tools.launcher import clean_shm
+
+    clean_shm(before)  # the killed recorder's shared memory
