@@ -7,7 +7,6 @@ demand goes to /nest/demand_supply (the CAITA side of the perception error).
 """
 from __future__ import annotations
 
-import argparse
 import sys
 from typing import Any
 
@@ -18,7 +17,7 @@ from aita_allocators.algorithms.information_centre import InformationCentre
 from aita_allocators.core.interface import Context
 from aita_allocators.core.random import CounterRandom, Stream
 from aita_allocators.ros import convert, graph, qos
-from aita_allocators.ros.runtime import load_experiment_file, spin_nodes
+from aita_allocators.ros.runtime import load_experiment_file, node_main
 from aita_allocators.ros.validate import Rejections, report_problem
 from aita_msgs.msg import DemandSupply, RadioStats, WorldStep
 from aita_msgs.srv import Report
@@ -82,12 +81,7 @@ class NestNode(Node):
 
 def main(argv: list[str] | None = None) -> int:
     """Run the nest node."""
-    argv = sys.argv[1:] if argv is None else argv
-    parser = argparse.ArgumentParser(description="The CAITA nest node.")
-    parser.add_argument("--config", required=True, help="the run's resolved config.yaml")
-    args, ros_args = parser.parse_known_args(argv)
-    return spin_nodes(lambda: [NestNode(args.config)], ["nest", *ros_args])
-
+    return node_main("nest", "The CAITA nest node.", lambda args: [NestNode(args.config)], argv)
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -7,7 +7,6 @@ names and output shapes. Inspect a live run on its domain: ``aita node list --do
 from __future__ import annotations
 
 import argparse
-import importlib
 import os
 import sys
 import time
@@ -60,11 +59,12 @@ class _Graph:
 
 
 def message_class(type_name: str) -> Any:
-    """The Python class of 'pkg/msg/Type'."""
-    package, kind, name = type_name.split("/")
+    """The Python class of 'pkg/msg/Type', or a clear error when it is not installed."""
+    from aita_allocators.ros.runtime import message_class as lookup
+
     try:
-        return getattr(importlib.import_module(f"{package}.{kind}"), name)
-    except (ImportError, AttributeError):
+        return lookup(type_name)
+    except (ImportError, AttributeError, ValueError):
         raise UserError(f"message type {type_name} is not installed here") from None
 
 

@@ -7,8 +7,6 @@ step and that step's demand/supply and snapshot are in.
 """
 from __future__ import annotations
 
-import argparse
-import importlib
 import struct
 import sys
 from pathlib import Path
@@ -17,18 +15,11 @@ from typing import Any
 from rclpy.node import Node
 
 from aita_allocators.ros import graph, qos
-from aita_allocators.ros.runtime import load_experiment_file, spin_nodes
+from aita_allocators.ros.runtime import load_experiment_file, message_class, node_main
 from aita_allocators.ros.validate import Rejections, status_problem
 from aita_sim.recording.bag import BagWriter
 
-FINISHED = "/world/finished"
 _STEP = struct.Struct("<I")  # `step` is the first field of every aita_msgs message recorded
-
-
-def message_class(type_name: str) -> Any:
-    """The Python class of 'pkg/msg/Type'."""
-    package, _, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{package}.msg"), name)
 
 
 def step_of(data: bytes) -> int:
@@ -73,7 +64,7 @@ class RecorderNode(Node):
                                      raw=True)
         from aita_msgs.msg import WorldStep
 
-        self.create_subscription(WorldStep, FINISHED, self._on_finished, qos.LATCHED)
+        self.create_subscription(WorldStep, graph.FINISHED, self._on_finished, qos.LATCHED)
 
     def _callback(self, topic: str, type_name: str) -> Any:
         is_clock = type_name == graph.CLOCK_TYPE
@@ -149,13 +140,9 @@ class RecorderNode(Node):
 
 def main(argv: list[str] | None = None) -> int:
     """Run the recorder; SIGINT/SIGTERM finalise the bag."""
-    argv = sys.argv[1:] if argv is None else argv
-    parser = argparse.ArgumentParser(description="Record a run to a rosbag2 MCAP folder.")
-    parser.add_argument("--config", required=True, help="the run's resolved config.yaml")
-    parser.add_argument("--bag", required=True, help="bag folder to create")
-    args, ros_args = parser.parse_known_args(argv)
-    return spin_nodes(lambda: [RecorderNode(args.config, args.bag)], ["recorder", *ros_args])
-
+    return node_main("recorder", "Record a run to a rosbag2 MCAP folder.",
+                     lambda args: [RecorderNode(args.config, args.bag)], argv,
+                     extra=[("--bag", "bag folder to create")])
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -4,7 +4,8 @@ profiles themselves are in :mod:`aita_allocators.ros.qos`; this module imports n
 | topic | type | from -> to | QoS |
 |---|---|---|---|
 | /clock | rosgraph_msgs/Clock | world -> anyone (sim time) | reliable, depth 10 |
-| /world/step | aita_msgs/WorldStep | world -> radio, nest, recorder | reliable, depth 10 |
+| /world/step | aita_msgs/WorldStep | world -> radio, nest | reliable, depth 10 |
+| /world/finished | aita_msgs/WorldStep | world -> recorder | reliable + transient local, depth 1 |
 | /robot_<i>/sensing | aita_msgs/RobotSensing | world -> robot i | reliable, depth 10 |
 | /robot_<i>/assignment | aita_msgs/Assignment | robot i -> world | reliable, depth 10 |
 | /robot_<i>/status | aita_msgs/RobotStatus | robot i -> radio, recorder | reliable, depth 10 |
@@ -27,6 +28,8 @@ from __future__ import annotations
 
 CLOCK = "/clock"
 WORLD_STEP = "/world/step"
+# The world announces its last step here; the recorder closes the bag once that step is in.
+FINISHED = "/world/finished"
 SNAPSHOT = "/world/snapshot"
 DEMAND_SUPPLY = "/world/demand_supply"
 POSES = "/world/poses"

@@ -11,7 +11,6 @@ RUN/config.yaml --robots 0-19``.
 """
 from __future__ import annotations
 
-import argparse
 import sys
 from typing import Any
 
@@ -22,7 +21,7 @@ from aita_allocators.algorithms import create
 from aita_allocators.core.interface import Context
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import convert, graph, qos
-from aita_allocators.ros.runtime import load_experiment_file, spin_nodes
+from aita_allocators.ros.runtime import load_experiment_file, node_main
 from aita_allocators.ros.validate import Rejections, inbox_problem, sensing_problem
 from aita_msgs.msg import Assignment, RadioPacket, RobotSensing, RobotStatus
 from aita_msgs.srv import Report
@@ -144,13 +143,9 @@ def _ids(text: str) -> list[int]:
 
 def main(argv: list[str] | None = None) -> int:
     """Host a group of robot nodes in this process."""
-    argv = sys.argv[1:] if argv is None else argv
-    parser = argparse.ArgumentParser(description="Run robot allocator nodes.")
-    parser.add_argument("--config", required=True, help="the run's resolved config.yaml")
-    parser.add_argument("--robots", required=True, help="robot ids, e.g. 0-19 or 3,5")
-    args, ros_args = parser.parse_known_args(argv)
-    return spin_nodes(lambda: [RobotNode(r, args.config) for r in _ids(args.robots)], ["robot_node", *ros_args])
-
+    return node_main("robot_node", "Run robot allocator nodes.",
+                     lambda args: [RobotNode(r, args.config) for r in _ids(args.robots)], argv,
+                     extra=[("--robots", "robot ids, e.g. 0-19 or 3,5")])
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -2,6 +2,8 @@
 the run's config file, an EventsExecutor, and a clean exit on SIGINT/SIGTERM."""
 from __future__ import annotations
 
+import argparse
+import importlib
 import sys
 from pathlib import Path
 from typing import Any, Callable, Sequence
@@ -48,3 +50,21 @@ def spin_nodes(make_nodes: Callable[[], Sequence[Any]], args: Sequence[str] | No
         rclpy.try_shutdown()
         del containment
     return 0
+
+
+def node_main(name: str, description: str, make_nodes: Callable[[argparse.Namespace], Sequence[Any]],
+              argv: Sequence[str] | None = None, extra: Sequence[tuple[str, str]] = ()) -> int:
+    """The command line of a node process: ``--config RUN/config.yaml`` (plus ``extra``
+    required options), then ROS arguments; builds the nodes and spins them."""
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--config", required=True, help="the run's resolved config.yaml")
+    for flag, help_text in extra:
+        parser.add_argument(flag, required=True, help=help_text)
+    args, ros_args = parser.parse_known_args(list(sys.argv[1:] if argv is None else argv))
+    return spin_nodes(lambda: make_nodes(args), [name, *ros_args])
+
+
+def message_class(type_name: str) -> Any:
+    """The Python class of a ROS type name, 'pkg/msg/Type' (or 'pkg/srv/Type')."""
+    package, kind, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{package}.{kind}"), name)

@@ -8,7 +8,6 @@ nothing got through), plus the step's counts on /radio/stats.
 """
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 from typing import Any
@@ -18,7 +17,7 @@ from rclpy.node import Node
 
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import graph, qos
-from aita_allocators.ros.runtime import load_experiment_file, spin_nodes
+from aita_allocators.ros.runtime import load_experiment_file, node_main
 from aita_allocators.ros.validate import Rejections, status_problem
 from aita_msgs.msg import RadioPacket, RadioStats, RobotStatus, WorldStep
 from aita_sim.radio import Medium
@@ -108,12 +107,7 @@ class RadioNode(Node):
 
 def main(argv: list[str] | None = None) -> int:
     """Run the radio node."""
-    argv = sys.argv[1:] if argv is None else argv
-    parser = argparse.ArgumentParser(description="The radio node.")
-    parser.add_argument("--config", required=True, help="the run's resolved config.yaml")
-    args, ros_args = parser.parse_known_args(argv)
-    return spin_nodes(lambda: [RadioNode(args.config)], ["radio", *ros_args])
-
+    return node_main("radio", "The radio node.", lambda args: [RadioNode(args.config)], argv)
 
 if __name__ == "__main__":
     sys.exit(main())

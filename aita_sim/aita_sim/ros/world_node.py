@@ -24,13 +24,12 @@ from aita_allocators.algorithms import available
 from aita_allocators.core.demand import demand_from_work
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import graph, qos
-from aita_allocators.ros.runtime import load_experiment_file, spin_nodes
+from aita_allocators.ros.runtime import load_experiment_file, node_main
 from aita_allocators.ros.validate import Rejections, assignment_problem
 from aita_msgs.msg import Assignment, DemandSupply, RobotSensing, WorldSnapshot, WorldStep
 from aita_sim.recording import messages
 from aita_sim.world.model import World
 
-FINISHED = "/world/finished"
 _COLOURS = {-1: (0.0, 0.0, 0.0), 0: (0.84, 0.15, 0.16), 1: (0.17, 0.63, 0.17), 2: (0.12, 0.47, 0.71)}
 
 
@@ -52,7 +51,7 @@ class WorldNode(Node):
         self.step_pub = self.create_publisher(WorldStep, graph.WORLD_STEP, qos.COUNTERS)
         self.demand_pub = self.create_publisher(DemandSupply, graph.DEMAND_SUPPLY, qos.COUNTERS)
         self.snapshot_pub = self.create_publisher(WorldSnapshot, graph.SNAPSHOT, qos.LATCHED)
-        self.finished_pub = self.create_publisher(WorldStep, FINISHED, qos.LATCHED)
+        self.finished_pub = self.create_publisher(WorldStep, graph.FINISHED, qos.LATCHED)
         self.poses_pub = self.create_publisher(PoseArray, graph.POSES, qos.VIEWER)
         self.markers_pub = self.create_publisher(MarkerArray, graph.MARKERS, qos.VIEWER)
         self.sensing_pubs = [self.create_publisher(RobotSensing, graph.sensing_topic(i), qos.STATE)
@@ -203,12 +202,8 @@ class WorldNode(Node):
 
 def main(argv: list[str] | None = None) -> int:
     """Run the world node; the process exits when the run is finished."""
-    argv = sys.argv[1:] if argv is None else argv
-    parser = argparse.ArgumentParser(description="The world node.")
-    parser.add_argument("--config", required=True, help="the run's resolved config.yaml")
-    args, ros_args = parser.parse_known_args(argv)
 
-    def make() -> list[Any]:
+    def make(args: argparse.Namespace) -> list[Any]:
         node = WorldNode(args.config)
         import rclpy
 
@@ -222,7 +217,7 @@ def main(argv: list[str] | None = None) -> int:
         node.create_timer(0.2, stop_when_finished)
         return [node]
 
-    return spin_nodes(make, ["world", *ros_args])
+    return node_main("world", "The world node.", make, argv)
 
 
 if __name__ == "__main__":
