@@ -91,6 +91,8 @@ ros:
   startup_timeout_s: 60.0
   # Steps between two frames on /world/poses and /world/markers (RViz, Foxglove).
   viewer_every: 10
+  # Seconds between two samples of each node process's resident memory (RUN/logs/memory.csv).
+  memory_sample_s: 5.0
 
 # AITA, shared by CAITA (the nest runs it), DAITA and the abstract model.
 aita:

@@ -70,12 +70,15 @@ class RosParams:
     startup_timeout_s: float
     # Steps between two frames for the viewers' topics.
     viewer_every: int
+    # Seconds between two samples of every node process's resident memory (logs/memory.csv).
+    memory_sample_s: float
 
     def validate(self, prefix: str) -> None:
         require(self.robots_per_process >= 1, sub(prefix, "robots_per_process"), "must be >= 1")
         require(self.step_timeout_s > 0, sub(prefix, "step_timeout_s"), "must be > 0")
         require(self.startup_timeout_s > 0, sub(prefix, "startup_timeout_s"), "must be > 0")
         require(self.viewer_every >= 1, sub(prefix, "viewer_every"), "must be >= 1 step")
+        require(self.memory_sample_s > 0, sub(prefix, "memory_sample_s"), "must be > 0")
 
 
 @dataclass(frozen=True)

@@ -22,6 +22,7 @@ import yaml
 
 from aita_tools import dds
 from aita_tools.errors import UserError
+from aita_tools.memory import MemorySampler
 from aita_tools.processes import spawn_python, stop
 
 
@@ -151,6 +152,8 @@ def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
                disable=not progress, smoothing=0.1)
     wall = None
     lines: queue.Queue[bytes | None] = queue.Queue()
+    sampler = MemorySampler(nodes.processes, Path(out) / "logs" / "memory.csv", exp.ros.memory_sample_s,
+                            step=lambda: bar.n).start()
 
     def pump() -> None:
         assert world.stdout is not None
@@ -198,6 +201,7 @@ def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
         except subprocess.TimeoutExpired:
             stop(recorder)
     finally:
+        sampler.stop()
         bar.close()
         nodes.stop_all()
         clean_shm(before)
