@@ -85,14 +85,21 @@ record:
 ros:
   # Robot allocator nodes per process in the ROS engine.
   robots_per_process: 20
-  # Seconds the world waits for a robot's assignment before marking it unresponsive.
-  step_timeout_s: 2.0
+  # Seconds the world waits for a robot's assignment before marking it unresponsive (it stands
+  # still and stops counting as supply; it is readmitted as soon as it answers a step in time).
+  step_timeout_s: 5.0
+  # Seconds of silence after which the world sends a step's sensing again to the robots that
+  # have not answered (a flood or a slow process can evict a sample from a reader's history).
+  resend_s: 0.5
   # Seconds to wait for the node graph to come up.
   startup_timeout_s: 60.0
   # Steps between two frames on /world/poses and /world/markers (RViz, Foxglove).
   viewer_every: 10
   # Seconds between two samples of each node process's resident memory (RUN/logs/memory.csv).
   memory_sample_s: 5.0
+  # Steps of input (sensing, inbox) a robot node buffers ahead; older input is dropped and
+  # counted, so a robot that fell behind or stopped cannot grow without bound.
+  pending_steps: 32
 
 # AITA, shared by CAITA (the nest runs it), DAITA and the abstract model.
 aita:

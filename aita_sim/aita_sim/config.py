@@ -66,19 +66,26 @@ class RosParams:
     robots_per_process: int
     # Seconds the world waits for a robot's assignment before marking it unresponsive.
     step_timeout_s: float
+    # Seconds of silence after which the world sends a step's sensing again.
+    resend_s: float
     # Seconds to wait for the whole node graph to come up.
     startup_timeout_s: float
     # Steps between two frames for the viewers' topics.
     viewer_every: int
     # Seconds between two samples of every node process's resident memory (logs/memory.csv).
     memory_sample_s: float
+    # Steps of input a robot node buffers ahead of the step it works on; older input is dropped
+    # (a robot that has fallen this far behind, or stopped, must not grow without bound).
+    pending_steps: int
 
     def validate(self, prefix: str) -> None:
         require(self.robots_per_process >= 1, sub(prefix, "robots_per_process"), "must be >= 1")
         require(self.step_timeout_s > 0, sub(prefix, "step_timeout_s"), "must be > 0")
+        require(0 < self.resend_s, sub(prefix, "resend_s"), "must be > 0")
         require(self.startup_timeout_s > 0, sub(prefix, "startup_timeout_s"), "must be > 0")
         require(self.viewer_every >= 1, sub(prefix, "viewer_every"), "must be >= 1 step")
         require(self.memory_sample_s > 0, sub(prefix, "memory_sample_s"), "must be > 0")
+        require(self.pending_steps >= 2, sub(prefix, "pending_steps"), "must be >= 2 steps")
 
 
 @dataclass(frozen=True)

@@ -11,11 +11,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import numba as nb
 import numpy as np
 
 from aita_allocators.core.interface import Inbox, Packets
-from aita_allocators.core.random import CounterRandom, Stream
+from aita_allocators.core.random import CounterRandom, Stream, uniform_at
 from aita_allocators.core.typed_config import require, sub
+
+
+_LOSS, _CAPACITY = int(Stream.RADIO_LOSS), int(Stream.RADIO_CAPACITY)
 
 
 @dataclass(frozen=True)
@@ -72,27 +76,15 @@ class Medium:
         packets, in order), ``positions`` every robot's true position [N, 2], ``listening``
         which robots can receive [N]."""
         n = positions.shape[0]
-        out = np.full(n, -1, np.int64)
         senders = np.asarray(senders, np.int64)
         receivers = np.flatnonzero(listening)
         if senders.size == 0 or receivers.size == 0:
-            return Delivery(out)
-        s, r = np.meshgrid(senders, receivers, indexing="ij")  # [S, R]
-        pair = s != r
-        delta = positions[s] - positions[r]
-        in_range = (delta * delta).sum(axis=-1) <= self.params.comm_range ** 2
-        u_loss = self.rng.uniform(Stream.RADIO_LOSS, s, step, other=r)[..., 0]
-        lost = pair & in_range & (u_loss < self.params.p_noise)
-        arrived = pair & in_range & ~lost
-        # Capacity: each receiver keeps the arrived packet with the highest random priority.
-        priority = np.where(arrived, self.rng.uniform(Stream.RADIO_CAPACITY, s, step, other=r)[..., 0], -1.0)
-        best = np.argmax(priority, axis=0)
-        got = arrived.any(axis=0)
-        out[receivers[got]] = best[got]
-        delivered = int(got.sum())
-        counts = RadioCounts(sent=int(pair.sum()), lost=int(lost.sum()), out_of_range=int((pair & ~in_range).sum()),
-                             dropped_capacity=int(arrived.sum()) - delivered, delivered=delivered)
-        return Delivery(out, counts)
+            return Delivery(np.full(n, -1, np.int64))
+        out, tally = _broadcast(self.rng.seed_key, step, senders, receivers, np.asarray(positions, np.float64),
+                                self.params.comm_range ** 2, self.params.p_noise, n)
+        sent, lost, out_of_range, arrived, delivered = (int(v) for v in tally)
+        return Delivery(out, RadioCounts(sent=sent, lost=lost, out_of_range=out_of_range,
+                                         dropped_capacity=arrived - delivered, delivered=delivered))
 
     def leg(self, step: int, robots: np.ndarray, stream: Stream) -> np.ndarray:
         """Which of the given robots' single transmissions (a report, or a reply to them)
@@ -101,6 +93,38 @@ class Medium:
         if robots.size == 0:
             return np.zeros(0, bool)
         return self.rng.uniform(stream, robots, step)[:, 0] >= self.params.p_noise
+
+
+@nb.njit(cache=True)
+def _broadcast(seed_key: np.uint64, step: int, senders: np.ndarray, receivers: np.ndarray, positions: np.ndarray,
+               range2: float, p_noise: float, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Every (sender, receiver) pair: in range? lost? Each receiver keeps the arrived packet
+    with the highest random priority. Returns the packet row per robot and the tallies
+    (sent, lost, out of range, arrived, delivered)."""
+    out = np.full(n, -1, np.int64)
+    tally = np.zeros(5, np.int64)
+    for r in receivers:
+        best, best_priority = -1, -1.0
+        for row in range(senders.shape[0]):
+            s = senders[row]
+            if s == r:
+                continue
+            tally[0] += 1
+            dx, dy = positions[s, 0] - positions[r, 0], positions[s, 1] - positions[r, 1]
+            if dx * dx + dy * dy > range2:
+                tally[2] += 1
+                continue
+            if uniform_at(seed_key, _LOSS, s, step, 0, r) < p_noise:
+                tally[1] += 1
+                continue
+            tally[3] += 1
+            priority = uniform_at(seed_key, _CAPACITY, s, step, 0, r)
+            if priority > best_priority:
+                best, best_priority = row, priority
+        if best >= 0:
+            out[r] = best
+            tally[4] += 1
+    return out, tally
 
 
 def inbox_for(delivery: Delivery, packets: Packets, robot_ids: np.ndarray) -> Inbox:

@@ -152,8 +152,9 @@ def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
                disable=not progress, smoothing=0.1)
     wall = None
     lines: queue.Queue[bytes | None] = queue.Queue()
+    reached = [0]  # the world's last reported step (a disabled tqdm bar does not count)
     sampler = MemorySampler(nodes.processes, Path(out) / "logs" / "memory.csv", exp.ros.memory_sample_s,
-                            step=lambda: bar.n).start()
+                            step=lambda: reached[0]).start()
 
     def pump() -> None:
         assert world.stdout is not None
@@ -181,6 +182,7 @@ def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
                 stepping = True
             elif line.startswith("world: step "):
                 step = int(line.split()[2])
+                reached[0] = step
                 bar.update(step - bar.n)
                 bar.set_postfix(processed=int(line.split()[4]), refresh=False)
             elif line.startswith("world: robots failed"):

@@ -9,11 +9,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 
 from aita_allocators.core.demand import DemandParams, demand_from_work
 from aita_allocators.core.interface import Inbox, Packets
-from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, State, is_working
+from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, State
+
+# Working states are TEMP_WORKER and above (see vocabulary.is_working).
+_TEMP = int(State.TEMP_WORKER)
 
 
 @dataclass
@@ -43,20 +47,11 @@ class Memory:
 
     def merge(self, inbox: Inbox) -> None:
         """Fold each robot's delivered packet (if any) into its table, in place."""
-        rows = np.flatnonzero(inbox.packet >= 0)
-        if rows.size == 0:
-            return
-        src = inbox.packet[rows]
         packets = inbox.packets
-        # Read everything before writing anything: the packets may be views of this very
-        # memory (the in-process engine broadcasts its tables without copying them).
-        fresher = packets.heard[src] > self.heard[rows]
-        task = np.where(fresher, packets.task[src], self.task[rows])
-        state = np.where(fresher, packets.state[src], self.state[rows])
-        heard = np.where(fresher, packets.heard[src], self.heard[rows])
-        # Counters only grow: the larger one is the newer one, whatever arrived first.
-        work = np.maximum(self.work[rows], packets.work[src])
-        self.task[rows], self.state[rows], self.heard[rows], self.work[rows] = task, state, heard, work
+        # The packets may be views of this very memory (the in-process engine broadcasts its
+        # tables without copying them): the kernel reads every packet before writing a row.
+        _merge(np.asarray(inbox.packet, np.int64), packets.task, packets.state, packets.work, packets.heard,
+               self.task, self.state, self.work, self.heard)
 
     def note_self(self, step: int, task: np.ndarray, state: np.ndarray, work: np.ndarray) -> None:
         """Each robot knows itself exactly and first-hand, now."""
@@ -72,8 +67,7 @@ class Memory:
 
     def supply(self, step: int, gone_after: int) -> np.ndarray:
         """[B, 3]: believed robots working on each task."""
-        working = self.counted(step, gone_after) & is_working(self.state)
-        return np.stack([(working & (self.task == t)).sum(axis=1) for t in range(N_TASKS)], axis=1)
+        return _supply(self.task, self.state, self.heard, step, gone_after, N_TASKS, _TEMP)
 
     def demand(self, step: int, params: DemandParams) -> np.ndarray:
         """[B, 3]: believed demand, from every known robot's work (gone robots' work counts:
@@ -85,3 +79,37 @@ class Memory:
         batch = self.robot_ids.shape[0]
         return Packets(sender=self.robot_ids, task=self.task, state=self.state, work=self.work,
                        heard=self.heard, data=np.zeros((batch, 0)) if data is None else data)
+
+
+@nb.njit(cache=True)
+def _merge(packet: np.ndarray, p_task: np.ndarray, p_state: np.ndarray, p_work: np.ndarray, p_heard: np.ndarray,
+           task: np.ndarray, state: np.ndarray, work: np.ndarray, heard: np.ndarray) -> None:
+    """Row b takes, per robot, the fresher of its entry and packet ``packet[b]``'s entry;
+    work counters take the larger value (they only grow)."""
+    rows = np.flatnonzero(packet >= 0)
+    if rows.shape[0] == 0:
+        return
+    n = task.shape[1]
+    # Snapshot the packets first: they may alias the rows being written.
+    src = packet[rows]
+    s_task, s_state, s_work, s_heard = p_task[src].copy(), p_state[src].copy(), p_work[src].copy(), p_heard[src].copy()
+    for k in range(rows.shape[0]):
+        b = rows[k]
+        for j in range(n):
+            if s_heard[k, j] > heard[b, j]:
+                task[b, j], state[b, j], heard[b, j] = s_task[k, j], s_state[k, j], s_heard[k, j]
+            for t in range(work.shape[2]):
+                if s_work[k, j, t] > work[b, j, t]:
+                    work[b, j, t] = s_work[k, j, t]
+
+
+@nb.njit(cache=True)
+def _supply(task: np.ndarray, state: np.ndarray, heard: np.ndarray, step: int, gone_after: int, tasks: int,
+            working_from: int) -> np.ndarray:
+    out = np.zeros((task.shape[0], tasks), np.int64)
+    for b in range(task.shape[0]):
+        for j in range(task.shape[1]):
+            h = heard[b, j]
+            if h >= 0 and step - h <= gone_after and state[b, j] >= working_from and task[b, j] >= 0:
+                out[b, task[b, j]] += 1
+    return out

@@ -56,6 +56,11 @@ class CounterRandom:
         self.seed = int(seed)
         self._seed_key = _mix(np.asarray([self.seed], dtype=np.uint64) * _GOLDEN + _GOLDEN)[0]
 
+    @property
+    def seed_key(self) -> np.uint64:
+        """The mixed seed, for compiled loops that draw with :func:`uniform_at`."""
+        return self._seed_key
+
     def bits(self, stream: Stream, robots: np.ndarray | int, step: int, count: int = 1,
              other: np.ndarray | int = 0) -> np.ndarray:
         """64-bit random words, shape ``robots.shape + (count,)``; ``other`` is a second id
@@ -84,3 +89,27 @@ class CounterRandom:
         if high_arr.ndim:
             high_arr = high_arr[..., None]
         return np.minimum((u * high_arr).astype(np.int64), np.maximum(high_arr - 1, 0))
+
+
+# ------------------------------------------------------------------ compiled scalar form
+# The same generator for compiled inner loops (numba): one draw at a time, bit-identical to
+# CounterRandom.uniform(stream, robot, step, index + 1, other)[..., index].
+import numba as _nb  # noqa: E402
+
+_U64 = _nb.uint64
+
+
+@_nb.njit(cache=True, inline="always")
+def _mix_scalar(x: np.uint64) -> np.uint64:
+    x = (x ^ (x >> _U64(30))) * _U64(0xBF58476D1CE4E5B9)
+    x = (x ^ (x >> _U64(27))) * _U64(0x94D049BB133111EB)
+    return x ^ (x >> _U64(31))
+
+
+@_nb.njit(cache=True, inline="always")
+def uniform_at(seed_key: np.uint64, stream: int, robot: int, step: int, index: int, other: int) -> float:
+    """One keyed uniform in [0, 1): the draw ``index`` of (stream, robot, step, other)."""
+    key = (_U64(seed_key) ^ (_U64(stream) * _U64(0xD6E8FEB86659FD93)) ^ (_U64(step) * _U64(0xE7037ED1A0B428DB))
+           ^ (_U64(robot) * _U64(0xA0761D6478BD642F)) ^ (_U64(other) * _U64(0x589965CC75374CC3)))
+    word = _mix_scalar(_mix_scalar(key ^ (_U64(index) * _U64(0x8EBC6AF09C88C6E3))) + _U64(0x9E3779B97F4A7C15))
+    return float(word >> _U64(11)) * (1.0 / 9007199254740992.0)

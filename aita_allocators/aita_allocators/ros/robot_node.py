@@ -51,6 +51,7 @@ class RobotNode(Node):
         self.busy_step: int | None = None
         self.rejected = Rejections(self.get_logger())
         self.done_step = -1
+        self.pending_steps = exp.ros.pending_steps
         r = self.robot
         self.create_subscription(RobotSensing, graph.sensing_topic(r), self._on_sensing, qos.STATE)
         if self.talks:
@@ -77,12 +78,13 @@ class RobotNode(Node):
     def _on_sensing(self, msg: RobotSensing) -> None:
         problem = sensing_problem(msg, self.robot)
         if problem is None and msg.step <= self.done_step:
-            problem = f"step {msg.step} already done"
+            return  # the world sends a step again when our answer is slow to arrive
         if problem is not None:
             self.rejected.drop("sensing", problem)
             return
         self.sensing[int(msg.step)] = msg
-        self._try_step(int(msg.step))
+        self._bound(self.sensing, "sensing")
+        self._try_step()
 
     def _on_inbox(self, msg: RadioPacket) -> None:
         problem = inbox_problem(msg, self.robot, self.roster)
@@ -92,13 +94,28 @@ class RobotNode(Node):
             self.rejected.drop("inbox", problem)
             return
         self.inbox[int(msg.step)] = msg
-        self._try_step(int(msg.step))
+        self._bound(self.inbox, "inbox")
+        self._try_step()
 
-    def _try_step(self, step: int) -> None:
-        if self.busy_step is not None or step not in self.sensing:
+    def _bound(self, buffer: dict[int, Any], what: str) -> None:
+        """Keep at most ``pending_steps`` steps of input: a robot that stopped stepping (its
+        sensing stopped, or it fell far behind) drops the oldest instead of growing."""
+        while len(buffer) > self.pending_steps:
+            del buffer[min(buffer)]
+            self.rejected.drop(what, "stale: more than ros.pending_steps steps buffered")
+
+    def _try_step(self) -> None:
+        if self.busy_step is not None:
             return
-        if self.talks and step > 0 and step not in self.inbox:
+        ready = [k for k in self.sensing if not (self.talks and k > 0 and k not in self.inbox)]
+        if not ready:
             return
+        # In lock step only the newest step matters: older ones the world has moved past
+        # (this robot was late), so they are dropped rather than answered.
+        step = max(ready)
+        for buffer in (self.sensing, self.inbox):
+            for old in [k for k in buffer if k < step]:
+                del buffer[old]
         sensing = self.sensing.pop(step)
         inbox = self.inbox.pop(step, None)
         self.done_step = step
@@ -128,9 +145,7 @@ class RobotNode(Node):
 
     def _publish(self, answer: Assignment) -> None:
         self.assignment_pub.publish(answer)
-        later = [s for s in self.sensing if s > answer.step]
-        if later:
-            self._try_step(min(later))
+        self._try_step()
 
 
 def _ids(text: str) -> list[int]:

@@ -3,7 +3,9 @@
 Step k: publish /clock, /world/step (who is live, where), every robot's sensing, the true
 demand and supply, and at their decimation the snapshot and the viewers' poses and markers;
 then wait for every robot's assignment of step k (a robot silent for ``ros.step_timeout_s``
-is marked unresponsive and the run goes on), execute them, and go on with k+1. At the end
+is marked unresponsive: it stands still and stops counting, and the run goes on; it still
+gets its sensing, and is readmitted when it answers a step in time), execute them, and go on
+with k+1. At the end
 condition it publishes the final demand/supply and snapshot, then /world/finished, and exits.
 """
 from __future__ import annotations
@@ -61,9 +63,15 @@ class WorldNode(Node):
         self.answers: dict[int, Assignment] = {}
         self.rejected = Rejections(self.get_logger())
         self.responsive = np.ones(self.n, bool)
+        # Robots the fault schedule breaks down: dead for good, never sensed or readmitted.
+        self.doomed = np.zeros(self.n, bool)
+        self.fail_at = exp.world.faults.fail_at
+        if self.fail_at is not None:
+            self.doomed[list(exp.world.faults.fail_robots)] = True
         self.last = {"task": self.world.state.task.copy(), "state": self.world.state.state.copy(),
                      "go_home": np.zeros(self.n, bool)}
         self.waiting_since = 0.0
+        self.resent = 0
         self.started = False
         self.finished = False
         self.wall_started = 0.0
@@ -89,10 +97,18 @@ class WorldNode(Node):
                 print(f"world: graph complete, {self.n} robots, stepping", flush=True)
                 self._publish_step()
             return
-        if time.perf_counter() - self.waiting_since > self.exp.ros.step_timeout_s:
+        waited = time.perf_counter() - self.waiting_since
+        if waited > self.exp.ros.resend_s * (self.resent + 1) and waited <= self.exp.ros.step_timeout_s:
+            # A sample can be evicted from a reader's history (a flood on the topic, a slow
+            # process): send this step's sensing again to the robots still silent.
+            self.resent += 1
+            self._send_sensing([i for i in np.flatnonzero(self._expected()) if i not in self.answers])
+        if waited > self.exp.ros.step_timeout_s:
             silent = [i for i in np.flatnonzero(self._expected()) if i not in self.answers]
             if silent:
-                self.get_logger().warn(f"step {self.world.state.step}: robots {silent} unresponsive, going on")
+                ids = " ".join(str(int(i)) for i in silent)
+                self.get_logger().warn(f"step {self.world.state.step}: robots {ids} unresponsive, going on")
+                print(f"world: robots unresponsive at step {self.world.state.step}: {ids}", flush=True)
                 self.responsive[silent] = False
                 self.world.state.failed[silent] = True
             self._advance()
@@ -111,18 +127,23 @@ class WorldNode(Node):
             self.snapshot_pub.publish(messages.snapshot(s, self.dt))
         if k % self.viewer_every == 0:
             self._publish_viewers()
-        areas = w.areas()
-        for i in np.flatnonzero(self.responsive):
-            msg = RobotSensing(step=k, robot_id=int(i), carrying=bool(s.carrying[i] >= 0), area=int(areas[i]),
+        self.answers.clear()
+        self._send_sensing(np.flatnonzero(~self._broken_down()))
+        self.waiting_since = time.perf_counter()
+        self.resent = 0
+        if k % 100 == 0:
+            print(f"world: step {k} processed {w.processed()}", flush=True)
+
+    def _send_sensing(self, robots: Any) -> None:
+        w, s = self.world, self.world.state
+        live, areas = w.live, w.areas()
+        for i in robots:
+            msg = RobotSensing(step=s.step, robot_id=int(i), carrying=bool(s.carrying[i] >= 0), area=int(areas[i]),
                                active=bool(live[i]))
             msg.pose.x, msg.pose.y, msg.pose.theta = float(s.pos[i, 0]), float(s.pos[i, 1]), float(s.heading[i])
             msg.work_done = s.work[i].astype(np.uint32)
             msg.visible_resources = 0
             self.sensing_pubs[i].publish(msg)
-        self.answers.clear()
-        self.waiting_since = time.perf_counter()
-        if k % 100 == 0:
-            print(f"world: step {k} processed {w.processed()}", flush=True)
 
     def _on_assignment(self, msg: Assignment) -> None:
         if not self.started or self.finished:
@@ -133,9 +154,19 @@ class WorldNode(Node):
                 return  # a late duplicate, not an attack
             self.rejected.drop("assignment", problem)
             return
-        self.answers[int(msg.robot_id)] = msg
+        robot = int(msg.robot_id)
+        if not self.responsive[robot] and not self._broken_down()[robot]:
+            # A robot marked unresponsive answered this step in time: it was late, not dead.
+            self.responsive[robot] = True
+            self.world.state.failed[robot] = False
+            self.get_logger().warn(f"step {self.world.state.step}: robot {robot} answered again, readmitted")
+        self.answers[robot] = msg
         if all(i in self.answers for i in np.flatnonzero(self._expected())):
             self._advance()
+
+    def _broken_down(self) -> np.ndarray:
+        """Robots the fault schedule has broken down by now."""
+        return self.doomed & (self.fail_at is not None and self.world.state.step >= self.fail_at)
 
     def _expected(self) -> np.ndarray:
         """Robots whose answer the step waits for: responsive and not broken down."""

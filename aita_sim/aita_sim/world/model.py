@@ -16,16 +16,12 @@ import numpy as np
 
 from aita_allocators.core.random import CounterRandom, Stream
 from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, TASK_NAMES, is_working
-from aita_sim.world.arena import DUMP, FORAGE, TRANSIT, WASTE, Arena
+from aita_sim.world.arena import DUMP, FORAGE, Arena
 from aita_sim.world.params import WorldParams
-from aita_sim.world.spatial import GridIndex, close_pairs
+from aita_sim.world import kernels
+from aita_sim.world.kernels import DUMPED, IN_TRANSIT, PROCESSED, RAW  # noqa: F401 (the stages live here too)
+from aita_sim.world.spatial import close_pairs
 
-# Resource stages, as in aita_msgs/WorldSnapshot.
-RAW, DUMPED, IN_TRANSIT, PROCESSED = 0, 1, 2, 3
-# Per task: the stage it picks, the area it searches, the area it drops in.
-PICK_STAGE = np.array([RAW, DUMPED, IN_TRANSIT])
-SEARCH_AREA = np.array([FORAGE, DUMP, TRANSIT])
-DROP_AREA = np.array([DUMP, TRANSIT, WASTE])
 
 
 @dataclass
@@ -116,7 +112,7 @@ class World:
 
     def areas(self) -> np.ndarray:
         """Area code of every robot."""
-        return self.arena.area_of(self.state.pos)
+        return kernels.areas_of(self.state.pos, self.arena.areas)
 
     def processed(self) -> int:
         """Resources fully processed so far."""
@@ -136,7 +132,7 @@ class World:
 
     def step(self, task: np.ndarray, state: np.ndarray, go_home: np.ndarray) -> None:
         """Execute one step of every robot's decision; advances ``state.step`` by one."""
-        s, p = self.state, self.params
+        s, p, a = self.state, self.params.robot, self.arena
         k = s.step
         self._workforce(k)
         live = self.live
@@ -149,16 +145,26 @@ class World:
         s.switches += changed
         s.activity = activity
 
-        goal, stop = self._goals(k, live, carrying, go_home, changed)
+        hw, hh, areas, key = a.half_width, a.half_height, a.areas, self.rng.seed_key
+        stop = np.empty(self.robots, bool)
+        carried_stage = s.res_stage[np.maximum(s.carrying, 0)].astype(np.int64)
+        kernels.choose_goals(k, key, live, s.carrying, np.asarray(go_home, bool), changed, s.activity, s.pos,
+                             s.waypoint, s.waypoint_step, carried_stage, p.radius, p.waypoint_reached,
+                             p.waypoint_timeout, hw, hh, areas, stop)
         old = s.pos.copy()
-        self._drive(goal, stop, live)
-        self._contacts()
-        moved = np.sqrt(((s.pos - old) ** 2).sum(axis=1))
-        s.distance += np.where(live, moved, 0.0)
-        self._drop(live)
-        self._pick(live)
-        held = s.res_carrier >= 0
-        s.res_pos[held] = s.pos[s.res_carrier[held]]
+        if p.avoidance:
+            push = kernels.repulsion(s.pos, s.active, live, p.radius, p.sensor_range, hw, hh)
+        else:
+            push = np.zeros_like(s.pos)
+        kernels.drive(s.waypoint, stop, push, s.pos, s.heading, p.avoid_gain if p.avoidance else 0.0,
+                      p.turn_gain, p.max_speed, p.wheel_base, self.params.dt)
+        kernels.contacts(s.pos, s.active, p.radius, p.contact_passes, hw, hh)
+        kernels.travelled(old, s.pos, live, s.distance)
+        kernels.drop(live, s.carrying, s.pos, s.waypoint, s.work, s.res_pos, s.res_stage, s.res_carrier,
+                     p.waypoint_reached, areas)
+        kernels.pick(k, key, live, s.carrying, s.activity, s.leaving, s.pos, s.waypoint, s.waypoint_step,
+                     s.res_pos, s.res_stage, s.res_carrier, p.pickup_radius, p.radius, hw, hh, areas)
+        kernels.carry(s.pos, s.res_pos, s.carrying)
         s.step = k + 1
 
     def _workforce(self, k: int) -> None:
@@ -182,143 +188,3 @@ class World:
             s.waypoint_step[ids] = -(10**9)
         if f.fail_at is not None and k == f.fail_at and f.fail_robots:
             s.failed[np.asarray(f.fail_robots, np.int64)] = True
-
-    def _goals(self, k: int, live: np.ndarray, carrying: np.ndarray, go_home: np.ndarray,
-               changed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        s, p = self.state, self.params.robot
-        region = np.where(s.activity >= 0, SEARCH_AREA[np.clip(s.activity, 0, None)], DUMP)
-        region = np.where(go_home & ~carrying, DUMP, region)
-        reached = np.sqrt(((s.waypoint - s.pos) ** 2).sum(axis=1)) < p.waypoint_reached
-        stale = k - s.waypoint_step >= p.waypoint_timeout
-        wrong = self.arena.area_of(s.waypoint) != region
-        wrong &= region != FORAGE  # forage waypoints may fall anywhere
-        redraw = live & ~carrying & (reached | stale | changed | wrong)
-        # A carrier whose drop point is unreachable for long gets a new one in the same area.
-        held = np.flatnonzero(live & carrying & stale)
-        if held.size:
-            u = self._uniform(held, k, 2, salt=5)
-            area = DROP_AREA[s.res_stage[s.carrying[held]]]
-            s.waypoint[held] = self.arena.point_in(area, u, margin=2 * p.radius)
-            s.waypoint_step[held] = k
-        ids = np.flatnonzero(redraw)
-        if ids.size:
-            u = self._uniform(ids, k, 2, salt=2)
-            s.waypoint[ids] = self.arena.point_in(region[ids], u, margin=2 * p.radius)
-            s.waypoint_step[ids] = k
-        # Carriers head for the drop point drawn when they picked up (see _pick).
-        goal = s.waypoint.copy()
-        idle_home = (s.activity < 0) & ~carrying & (self.arena.area_of(s.pos) == DUMP)
-        stop = ~live | idle_home
-        return goal, stop
-
-    def _drive(self, goal: np.ndarray, stop: np.ndarray, live: np.ndarray) -> None:
-        s, p, dt = self.state, self.params.robot, self.params.dt
-        to_goal = goal - s.pos
-        norm = np.sqrt((to_goal ** 2).sum(axis=1))[:, None]
-        direction = np.where(norm > 1e-9, to_goal / np.maximum(norm, 1e-9), 0.0)
-        if p.avoidance:
-            direction = direction + p.avoid_gain * self._repulsion(live)
-        desired = np.arctan2(direction[:, 1], direction[:, 0])
-        error = (desired - s.heading + np.pi) % (2 * np.pi) - np.pi
-        omega_max = 2 * p.max_speed / p.wheel_base
-        omega = np.clip(p.turn_gain * error, -omega_max, omega_max)
-        v = p.max_speed * np.clip(np.cos(error), 0.0, 1.0)
-        # Wheel speeds of the differential drive, limited to the Thymio's top speed.
-        left, right = v - omega * p.wheel_base / 2, v + omega * p.wheel_base / 2
-        scale = np.maximum(1.0, np.maximum(np.abs(left), np.abs(right)) / p.max_speed)
-        left, right = left / scale, right / scale
-        v = np.where(stop, 0.0, (left + right) / 2)
-        omega = np.where(stop, 0.0, (right - left) / p.wheel_base)
-        s.heading = (s.heading + omega * dt + np.pi) % (2 * np.pi) - np.pi
-        s.pos = s.pos + (v * dt)[:, None] * np.stack([np.cos(s.heading), np.sin(s.heading)], axis=1)
-
-    def _repulsion(self, live: np.ndarray) -> np.ndarray:
-        """What the proximity sensors feel: a push away from robots and walls within range."""
-        s, p = self.state, self.params.robot
-        push = np.zeros_like(s.pos)
-        reach = p.sensor_range + 2 * p.radius
-        ids = np.flatnonzero(s.active)
-        i, j, d = close_pairs(s.pos[ids], reach)
-        if i.size:
-            i, j = ids[i], ids[j]
-            weight = np.clip(1.0 - (d - 2 * p.radius) / p.sensor_range, 0.0, 1.0) / np.maximum(d, 1e-9)
-            vec = (s.pos[i] - s.pos[j]) * weight[:, None]
-            np.add.at(push, i, vec)
-            np.add.at(push, j, -vec)
-        wall = p.sensor_range + p.radius
-        a = self.arena
-        push[:, 0] += np.clip(1 - (s.pos[:, 0] + a.half_width) / wall, 0, 1)
-        push[:, 0] -= np.clip(1 - (a.half_width - s.pos[:, 0]) / wall, 0, 1)
-        push[:, 1] += np.clip(1 - (s.pos[:, 1] + a.half_height) / wall, 0, 1)
-        push[:, 1] -= np.clip(1 - (a.half_height - s.pos[:, 1]) / wall, 0, 1)
-        return np.where(live[:, None], push, 0.0)
-
-    def _contacts(self) -> None:
-        """Robots are rigid discs in a closed box: separate overlaps, clamp to the walls."""
-        s, r, a = self.state, self.params.robot.radius, self.arena
-        ids = np.flatnonzero(s.active)
-        for _ in range(self.params.robot.contact_passes):
-            pos = s.pos[ids]
-            i, j, d = close_pairs(pos, 2 * r)
-            if i.size == 0:
-                break
-            overlap = 2 * r - d
-            normal = np.where(d[:, None] > 1e-12, (pos[i] - pos[j]) / np.maximum(d, 1e-12)[:, None], [1.0, 0.0])
-            shift = normal * (overlap / 2 + 1e-6)[:, None]
-            np.add.at(pos, i, shift)
-            np.add.at(pos, j, -shift)
-            s.pos[ids] = pos
-            self._clamp()
-        self._clamp()
-
-    def _clamp(self) -> None:
-        s, r, a = self.state, self.params.robot.radius, self.arena
-        s.pos[:, 0] = np.clip(s.pos[:, 0], -a.half_width + r, a.half_width - r)
-        s.pos[:, 1] = np.clip(s.pos[:, 1], -a.half_height + r, a.half_height - r)
-
-    def _drop(self, live: np.ndarray) -> None:
-        s = self.state
-        holders = np.flatnonzero(live & (s.carrying >= 0))
-        if holders.size == 0:
-            return
-        res = s.carrying[holders]
-        stage = s.res_stage[res]
-        # Drop at the drop point (drawn in the area at pick-up, redrawn when unreachable), so
-        # resources spread over the area where the next task's robots search.
-        near = np.sqrt(((s.waypoint[holders] - s.pos[holders]) ** 2).sum(axis=1)) < self.params.robot.waypoint_reached
-        there = (self.arena.area_of(s.pos[holders]) == DROP_AREA[stage]) & near
-        robots, res, stage = holders[there], res[there], stage[there]
-        s.res_stage[res] = stage + 1
-        s.res_pos[res] = s.pos[robots]
-        s.res_carrier[res] = -1
-        s.carrying[robots] = -1
-        np.add.at(s.work, (robots, stage.astype(np.int64)), 1)
-
-    def _pick(self, live: np.ndarray) -> None:
-        s, p = self.state, self.params.robot
-        seekers = np.flatnonzero(live & (s.carrying < 0) & (s.activity >= 0) & ~s.leaving)
-        free = np.flatnonzero((s.res_carrier < 0) & (s.res_stage < PROCESSED))
-        if seekers.size == 0 or free.size == 0:
-            return
-        index = GridIndex(s.res_pos[free], p.pickup_radius)
-        q, idx, d = index.query(s.pos[seekers], p.pickup_radius)
-        res = free[idx]
-        robot = seekers[q]
-        match = s.res_stage[res] == PICK_STAGE[s.activity[robot]]
-        robot, res, d = robot[match], res[match], d[match]
-        if robot.size == 0:
-            return
-        # Nearest resource per robot, then the lowest robot id per resource.
-        order = np.lexsort((d, robot))
-        robot, res = robot[order], res[order]
-        first = np.r_[True, robot[1:] != robot[:-1]]
-        robot, res = robot[first], res[first]
-        order = np.lexsort((robot, res))
-        robot, res = robot[order], res[order]
-        first = np.r_[True, res[1:] != res[:-1]]
-        robot, res = robot[first], res[first]
-        s.carrying[robot] = res
-        s.res_carrier[res] = robot
-        u = self._uniform(robot, s.step, 2, salt=4)
-        s.waypoint[robot] = self.arena.point_in(DROP_AREA[s.res_stage[res]], u, margin=2 * p.radius)
-        s.waypoint_step[robot] = s.step

@@ -40,3 +40,14 @@ def test_integers_cover_their_range_evenly() -> None:
 def test_negative_seed_is_rejected() -> None:
     with pytest.raises(ValueError, match="seed"):
         CounterRandom(-1)
+
+
+def test_the_compiled_scalar_draw_is_bit_identical_to_the_batched_one() -> None:
+    from aita_allocators.core.random import uniform_at
+
+    rng = CounterRandom(123)
+    robots, step, other = np.array([0, 5, 77, 2**20]), 98_765, 41
+    batch = rng.uniform(Stream.RADIO_LOSS, robots, step, 3, other=other)
+    for row, robot in enumerate(robots):
+        for index in range(3):
+            assert uniform_at(rng.seed_key, int(Stream.RADIO_LOSS), int(robot), step, index, other) == batch[row, index]

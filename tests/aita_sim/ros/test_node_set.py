@@ -265,6 +265,41 @@ def test_robots_killed_mid_run_leave_a_run_that_completes_like_in_process(tmp_pa
     assert steps and max(steps) == 150  # the bag shows robot 2 falling silent at its failure
 
 
+def test_a_stalled_robot_is_marked_unresponsive_and_readmitted_when_it_resumes(tmp_path: Path) -> None:
+    """SIGSTOP one robot's process past the lock-step timeout: the world goes on without it;
+    SIGCONT: it answers again and is readmitted; the run completes."""
+    out = tmp_path / "ros"
+    launcher = subprocess.Popen([sys.executable, "-m", "aita_tools.cli", "run", "--engine", "ros", "--robots", "4",
+                                 "--steps", "1500", "--set", "run.target_processed=null", "--set",
+                                 "ros.robots_per_process=1", "--set", "ros.memory_sample_s=0.1", "--set", "ros.step_timeout_s=1.0", "--set",
+                                 "ros.resend_s=0.2", "--quiet", "--no-figures", "--out", str(out)],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 90
+        robot = []
+        while not robot and time.monotonic() < deadline:
+            time.sleep(0.2)
+            robot = [pid for pid in processes_mentioning(str(out))
+                     if "--robots\x002\x00" in Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace")]
+        assert robot, "robot 2's process did not start"
+        samples = out / "logs" / "memory.csv"  # its step column follows the world's progress
+        while time.monotonic() < deadline and not (
+                samples.is_file() and any(int(r.split(",")[1]) >= 100 for r in samples.read_text().split()[1:])):
+            time.sleep(0.1)
+        os.kill(robot[0], signal.SIGSTOP)
+        time.sleep(2.5)
+        os.kill(robot[0], signal.SIGCONT)
+        stdout, stderr = launcher.communicate(timeout=180)
+    finally:
+        if launcher.poll() is None:
+            launcher.kill()
+            launcher.wait()
+    assert launcher.returncode == 0, stderr[-3000:]
+    assert json.loads(stdout)["steps"] == 1500
+    log = (out / "logs" / "world.log").read_text()
+    assert "robots 2 unresponsive" in log and "robot 2 answered again, readmitted" in log
+
+
 def test_a_bag_cut_by_sigkill_is_recovered(tmp_path: Path, experiment) -> None:
     """SIGKILL leaves no metadata.yaml and no MCAP summary; `aita bag recover` salvages every
     complete chunk (all but at most the last)."""

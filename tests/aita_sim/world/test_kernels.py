@@ -1,0 +1,47 @@
+"""The compiled world loops: neighbour pairs, areas and drops agree with plain numpy."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from aita_sim.world import kernels
+from aita_sim.world.arena import Arena
+from aita_sim.world.spatial import close_pairs as numpy_close_pairs
+
+
+def pairs(i: np.ndarray, j: np.ndarray) -> set[tuple[int, int]]:
+    return {(min(a, b), max(a, b)) for a, b in zip(i.tolist(), j.tolist())}
+
+
+@pytest.mark.parametrize("n", [5, 64, 65, 400, 3000])
+def test_close_pairs_match_the_numpy_search_on_both_paths(n: int) -> None:
+    points = np.random.default_rng(n).uniform(-5, 5, (n, 2))
+    members = np.arange(n)
+    i, j, d = kernels.close_pairs(points, members, 0.3, 5.0, 5.0)
+    ri, rj, _ = numpy_close_pairs(points, 0.3)
+    assert pairs(i, j) == pairs(ri, rj)
+    np.testing.assert_allclose(d, np.sqrt(((points[i] - points[j]) ** 2).sum(-1)))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 200), st.floats(0.01, 2.0), st.integers(0, 2**31))
+def test_close_pairs_of_a_subset_only_pair_members(n: int, radius: float, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    points = rng.uniform(-3, 3, (n, 2))
+    members = np.flatnonzero(rng.random(n) < 0.7)
+    i, j, _ = kernels.close_pairs(points, members, radius, 3.0, 3.0)
+    ri, rj, _ = numpy_close_pairs(points[members], radius)
+    assert pairs(i, j) == pairs(members[ri], members[rj])
+
+
+def test_areas_match_the_arena(experiment) -> None:
+    arena = Arena.from_params(experiment().world.arena)
+    points = np.random.default_rng(0).uniform([-5, -3.5], [5, 3.5], (5000, 2))
+    expected = np.zeros(5000, np.uint8)
+    for code in (1, 2, 3):
+        x0, y0, x1, y1 = arena.areas[code]
+        expected[(points[:, 0] >= x0) & (points[:, 0] <= x1) & (points[:, 1] >= y0) & (points[:, 1] <= y1)] = code
+    assert (kernels.areas_of(points, arena.areas) == expected).all()
+    assert set(np.unique(expected)) == {0, 1, 2, 3}
