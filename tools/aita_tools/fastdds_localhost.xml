@@ -3,7 +3,10 @@
   Loopback-only Fast DDS profile of the AITA platform: DDS traffic never leaves this host.
   Builtin transports are off; only shared memory and UDPv4 restricted to 127.0.0.1 are used,
   discovery starts from the 127.0.0.1 peer, and participants announce themselves every 0.5 s so
-  processes that start late are discovered quickly.
+  processes that start late are discovered quickly. User data gets no default UDP locator, so
+  processes on this host talk over shared memory: with UDP-only user traffic a 100-robot step's
+  burst (100 gossip inboxes of ~3 KB) overflowed the socket buffers and every step waited for
+  reliable repairs (2.4 steps/s; 13.9 with shared memory).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -52,13 +55,6 @@
             </locator>
           </initialPeersList>
         </builtin>
-        <defaultUnicastLocatorList>
-          <locator>
-            <udpv4>
-              <address>127.0.0.1</address>
-            </udpv4>
-          </locator>
-        </defaultUnicastLocatorList>
       </rtps>
     </participant>
   </profiles>
