@@ -8,6 +8,7 @@
   <license>MIT</license>
 
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
   <exec_depend>aita_msgs</exec_depend>
   <exec_depend>aita_tools</exec_depend>
   <exec_depend>rclpy</exec_depend>

@@ -11,6 +11,7 @@
   <exec_depend>aita_msgs</exec_depend>
   <exec_depend>aita_tools</exec_depend>
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

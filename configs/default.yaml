@@ -76,6 +76,11 @@ faults:
   # Robots (ids) that break down at fail_at: they stand still and never answer again.
   fail_at: null
   fail_robots: []
+  # Step the nest goes down (ROS engine: its process is SIGKILLed): reports are lost, CAITA
+  # robots keep their last assignment. null: never.
+  nest_down_at: null
+  # Step the nest is back (ROS engine: the launcher respawns it) with an empty table. null: never.
+  nest_up_at: null
 
 record:
   # Steps between two recorded robot statuses, and between two world snapshots.
@@ -100,6 +105,14 @@ ros:
   # Steps of input (sensing, inbox) a robot node buffers ahead; older input is dropped and
   # counted, so a robot that fell behind or stopped cannot grow without bound.
   pending_steps: 32
+  # Seconds a robot waits for the nest's reply to a report before treating it as lost
+  # (shorter than step_timeout_s).
+  report_timeout_s: 2.0
+  # Restart the nest process if it dies outside a scheduled outage (faults.nest_down_at).
+  respawn_nest: true
+  # Steps per topic the recorder remembers to drop duplicates (bounded memory; a replay older
+  # than this would be recorded twice).
+  duplicate_window: 256
 
 # AITA, shared by CAITA (the nest runs it), DAITA and the abstract model.
 aita:

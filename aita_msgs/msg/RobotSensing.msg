@@ -23,3 +23,6 @@ uint16 visible_resources
 uint32[3] work_done
 # False once the robot has been removed from the arena (workforce experiments).
 bool active
+# True while the nest is down (faults.nest_down_at until faults.nest_up_at): the radio cannot
+# carry a report to it, so the robot does not call the nest's service.
+bool nest_down

@@ -7,6 +7,7 @@ demand goes to /nest/demand_supply (the CAITA side of the perception error).
 """
 from __future__ import annotations
 
+import os
 import sys
 from typing import Any
 
@@ -21,6 +22,7 @@ from aita_allocators.ros.runtime import load_experiment_file, node_main
 from aita_allocators.ros.validate import Rejections, report_problem
 from aita_msgs.msg import DemandSupply, RadioStats, WorldStep
 from aita_msgs.srv import Report
+from std_msgs.msg import UInt32
 from aita_sim.radio import Medium, RadioCounts
 from aita_sim.recording import messages
 
@@ -43,12 +45,17 @@ class NestNode(Node):
         self.step_sub: Any = None
         self.rejected = Rejections(self.get_logger())
         self.latest_step = 0
+        self.ready_pub = self.create_publisher(UInt32, graph.NEST_READY, qos.LATCHED)
+        self.clients_needed = exp.run.robots if exp.run.allocator == "caita" else 0
         self._timer = self.create_timer(0.05, self._tick)
 
     def _tick(self) -> None:
-        if self.step_sub is None and self.stats_pub.get_subscription_count() >= 1 \
-                and self.view_pub.get_subscription_count() >= 1:
+        # The recorder takes the nest's view only under CAITA.
+        viewed = self.view_pub.get_subscription_count() >= 1 or not self.clients_needed
+        if self.step_sub is None and self.stats_pub.get_subscription_count() >= 1 and viewed:
             self.step_sub = self.create_subscription(WorldStep, graph.WORLD_STEP, self._on_step, qos.COUNTERS)
+        if self.step_sub is not None and self.count_clients(graph.REPORT_SERVICE) >= self.clients_needed:
+            self.ready_pub.publish(UInt32(data=os.getpid()))
             self._timer.cancel()
 
     def _on_step(self, msg: WorldStep) -> None:

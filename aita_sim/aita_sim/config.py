@@ -77,6 +77,12 @@ class RosParams:
     # Steps of input a robot node buffers ahead of the step it works on; older input is dropped
     # (a robot that has fallen this far behind, or stopped, must not grow without bound).
     pending_steps: int
+    # Seconds a robot waits for the nest's reply before treating the report as lost.
+    report_timeout_s: float
+    # Restart the nest process if it dies outside a scheduled outage.
+    respawn_nest: bool
+    # Steps per topic the recorder remembers to drop duplicate messages.
+    duplicate_window: int
 
     def validate(self, prefix: str) -> None:
         require(self.robots_per_process >= 1, sub(prefix, "robots_per_process"), "must be >= 1")
@@ -86,6 +92,10 @@ class RosParams:
         require(self.viewer_every >= 1, sub(prefix, "viewer_every"), "must be >= 1 step")
         require(self.memory_sample_s > 0, sub(prefix, "memory_sample_s"), "must be > 0")
         require(self.pending_steps >= 2, sub(prefix, "pending_steps"), "must be >= 2 steps")
+        require(self.duplicate_window >= 1, sub(prefix, "duplicate_window"), "must be >= 1 step")
+        require(0 < self.report_timeout_s < self.step_timeout_s, sub(prefix, "report_timeout_s"),
+                "must be > 0 and shorter than ros.step_timeout_s (or a robot waiting for a dead nest "
+                "is taken for dead itself)")
 
 
 @dataclass(frozen=True)

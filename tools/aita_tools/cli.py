@@ -38,7 +38,13 @@ def _plot(args: argparse.Namespace) -> int:
 
     from aita_tools.figures.arena import animation_from_bag, arena_from_bag
 
-    folder = Path(args.target)
+    if len(args.target) > 1:
+        from aita_tools.figures.compare import compare_runs
+
+        out = Path(args.out) if args.out else Path(args.target[0]).parent / "compare.png"
+        print(compare_runs([Path(t) for t in args.target], out))
+        return 0
+    folder = Path(args.target[0])
     if (folder / "results.json").is_file():
         from aita_tools.figures.sweep import plot_sweep
         from aita_tools.report_command import load_sweep
@@ -51,6 +57,10 @@ def _plot(args: argparse.Namespace) -> int:
     if not (bag / "metadata.yaml").is_file():
         raise UserError(f"{folder}: not a run folder (no bag/metadata.yaml)")
     print(arena_from_bag(bag, folder / "figures" / "arena.png", args.step))
+    if (folder / "logs" / "memory.csv").is_file():
+        from aita_tools.figures.compare import memory_over_time
+
+        print(memory_over_time(folder / "logs" / "memory.csv", folder / "figures" / "memory.png"))
     if args.gif:
         print(animation_from_bag(bag, folder / "figures" / "run.gif", args.fps, max(1, args.every)))
     return 0
@@ -139,8 +149,9 @@ def build_parser() -> argparse.ArgumentParser:
     metrics.add_argument("bag", help="run folder or bag folder")
     metrics.add_argument("--out", help="folder for the metric files (default: RUN/metrics)")
     metrics.add_argument("--target", type=int, help="resources that count as completion (default: the run's)")
-    plot = add("plot", "Draw figures of a run (arena, or a GIF with --gif) or of a sweep.", _plot)
-    plot.add_argument("target", help="run folder or sweep folder")
+    plot = add("plot", "Draw figures of a run (arena, or a GIF with --gif), of a sweep, or compare runs.", _plot)
+    plot.add_argument("target", nargs="+", help="run folder or sweep folder; several run folders: a comparison")
+    plot.add_argument("--out", help="comparison figure to write (default: compare.png beside the first run)")
     plot.add_argument("--step", type=int, help="snapshot nearest this step (default: the last)")
     plot.add_argument("--gif", action="store_true", help="also render an animation of the run")
     plot.add_argument("--fps", type=int, default=10, help="GIF frames per second")

@@ -25,13 +25,36 @@ from aita_tools.errors import UserError
 from aita_tools.memory import MemorySampler
 from aita_tools.processes import spawn_python, stop
 
+NEST_MODULE = "aita_nest.nest_node"
+
 
 @dataclass
 class NodeSet:
     """The processes of one run, by role."""
 
+    config: Path
+    ros_args: list[str]
+    log_dir: Path
     processes: dict[str, subprocess.Popen[bytes]] = field(default_factory=dict)
     logs: dict[str, Path] = field(default_factory=dict)
+
+    def launch(self, name: str, module: str, *args: str) -> None:
+        """Start one node process; its output goes to logs/NAME.log (the world's stdout is
+        read by the launcher, and its stdin carries the launcher's acknowledgements)."""
+        log = self.log_dir / f"{name}.log"
+        self.logs[name] = log
+        handle = log.open("ab")
+        world = name == "world"
+        self.processes[name] = spawn_python(["-u", "-m", module, "--config", str(self.config), *args, *self.ros_args],
+                                            stdout=subprocess.PIPE if world else handle, stderr=handle,
+                                            stdin=subprocess.PIPE if world else subprocess.DEVNULL)
+
+    def tell_world(self, line: str) -> None:
+        """One line on the world's stdin."""
+        stdin = self.processes["world"].stdin
+        assert stdin is not None
+        stdin.write(line.encode() + b"\n")
+        stdin.flush()
 
     def stop_all(self) -> None:
         """Stop every process by PID (world first, recorder last so it gets everything)."""
@@ -97,34 +120,25 @@ def start(exp: Any, out: Path) -> NodeSet:
     params = write_params_file(exp, config, out / "ros_params.yaml")
     logs = out / "logs"
     logs.mkdir(exist_ok=True)
-    nodes = NodeSet()
-    ros_args = ["--ros-args", "--params-file", str(params), "--log-level", "warn"]
-
-    def launch(name: str, module: str, *args: str) -> None:
-        log = logs / f"{name}.log"
-        nodes.logs[name] = log
-        handle = log.open("wb")
-        nodes.processes[name] = spawn_python(["-u", "-m", module, "--config", str(config), *args, *ros_args],
-                                             stdout=handle if name != "world" else subprocess.PIPE,
-                                             stderr=handle)
-
-    launch("recorder", "aita_tools.recorder", "--bag", str((out / "bag").resolve()))
+    nodes = NodeSet(config=config, ros_args=["--ros-args", "--params-file", str(params), "--log-level", "warn"],
+                    log_dir=logs)
+    nodes.launch("recorder", "aita_tools.recorder", "--bag", str((out / "bag").resolve()))
     # The nest runs in every run (the information centre is part of the system); only CAITA
     # robots call it, and the world waits for it only then.
-    launch("nest", "aita_nest.nest_node")
+    nodes.launch("nest", NEST_MODULE)
     if available()[exp.run.allocator].broadcasts:
-        launch("radio", "aita_sim.ros.radio_node")
+        nodes.launch("radio", "aita_sim.ros.radio_node")
     # Robots scheduled to fail get a process of their own, so killing it kills only them.
     doomed = sorted(set(exp.world.faults.fail_robots)) if exp.world.faults.fail_at is not None else []
     for robot in doomed:
-        launch(f"robot_{robot}", "aita_allocators.ros.robot_node", "--robots", str(robot))
+        nodes.launch(f"robot_{robot}", "aita_allocators.ros.robot_node", "--robots", str(robot))
     others = [r for r in range(exp.run.robots) if r not in doomed]
     group = exp.ros.robots_per_process
     for start_at in range(0, len(others), group):
         ids = others[start_at:start_at + group]
-        launch(f"robots_{ids[0]}-{ids[-1]}", "aita_allocators.ros.robot_node", "--robots",
-               ",".join(str(r) for r in ids))
-    launch("world", "aita_sim.ros.world_node")
+        nodes.launch(f"robots_{ids[0]}-{ids[-1]}", "aita_allocators.ros.robot_node", "--robots",
+                     ",".join(str(r) for r in ids))
+    nodes.launch("world", "aita_sim.ros.world_node")
     return nodes
 
 
@@ -168,13 +182,22 @@ def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
     try:
         deadline = time.monotonic() + exp.ros.startup_timeout_s
         stepping = False
+        nest_down = False
+        silent_since = time.monotonic()
         while True:
+            if exp.ros.respawn_nest and not nest_down and nodes.processes["nest"].poll() is not None:
+                print(f"nest died (exit code {nodes.processes['nest'].returncode}), respawning it", file=sys.stderr)
+                nodes.launch("nest", NEST_MODULE)
             try:
-                raw = lines.get(timeout=stall_s if stepping else max(0.1, deadline - time.monotonic()))
+                raw = lines.get(timeout=1.0)
             except queue.Empty:
-                if stepping:
+                quiet = time.monotonic() - silent_since
+                if stepping and quiet > stall_s:
                     raise _fail(nodes, f"the node set made no progress for {stall_s:.0f} s") from None
-                raise _fail(nodes, f"the node set did not come up within {exp.ros.startup_timeout_s} s") from None
+                if not stepping and time.monotonic() > deadline:
+                    raise _fail(nodes, f"the node set did not come up within {exp.ros.startup_timeout_s} s") from None
+                continue
+            silent_since = time.monotonic()
             if raw is None:
                 break
             line = raw.decode(errors="replace").strip()
@@ -191,6 +214,17 @@ def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
                     process = nodes.processes.get(f"robot_{robot}")
                     if process is not None and process.poll() is None:
                         process.kill()
+            elif line.startswith("world: nest down"):
+                # faults.nest_down_at: the nest process dies for real; the world waits for this.
+                nest = nodes.processes["nest"]
+                nest.kill()
+                nest.wait()
+                nest_down = True
+                nodes.tell_world("nest killed")
+            elif line.startswith("world: nest up"):
+                nodes.launch("nest", NEST_MODULE)
+                nest_down = False
+                nodes.tell_world("nest respawned")
             elif line.startswith("world: finished"):
                 wall = float(line.rsplit("wall ", 1)[1].split()[0])
                 bar.update(exp.run.max_steps - bar.n if "processed" not in line else 0)

@@ -7,6 +7,8 @@ step and that step's demand/supply and snapshot are in.
 """
 from __future__ import annotations
 
+import collections
+
 import struct
 import sys
 from pathlib import Path
@@ -53,8 +55,11 @@ class RecorderNode(Node):
             self.final_topics.append((graph.RADIO_STATS, -1))
         self.closing: Any = None
         self.roster = exp.run.robots
+        self.duplicate_window = exp.ros.duplicate_window
         self.rejected = Rejections(self.get_logger())
-        self.seen: set[tuple[str, int]] = set()
+        # Per once-per-step topic, the steps recorded lately: a duplicate arrives soon after
+        # its original, so a short window catches it and memory stays bounded.
+        self.seen: dict[str, collections.deque[int]] = {}
         self.writer = BagWriter(Path(str(self.get_parameter("bag").value)), topics).__enter__()
         self.final_step: int | None = None
         self.latest: dict[str, int] = {}
@@ -101,10 +106,11 @@ class RecorderNode(Node):
                     self.rejected.drop(topic, problem)
                     return
             if once:
-                if (topic, step) in self.seen:
+                recent = self.seen.setdefault(topic, collections.deque(maxlen=self.duplicate_window))
+                if step in recent:
                     self.rejected.drop(topic, f"second message for step {step}")
                     return
-                self.seen.add((topic, step))
+                recent.append(step)
             self.writer.write(topic, step * self.dt_ns, data)
             self.latest[topic] = max(step, self.latest.get(topic, -1))
             if self.final_step is not None:

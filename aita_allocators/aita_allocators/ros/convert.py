@@ -6,6 +6,8 @@ two engines' data identical: what a robot broadcasts in-process is exactly what 
 """
 from __future__ import annotations
 
+import array
+
 import numpy as np
 
 from aita_allocators.algorithms.information_centre import Replies, Reports
@@ -14,6 +16,14 @@ from aita_msgs.msg import Assignment, RadioPacket, RobotSensing, RobotStatus
 from aita_msgs.srv import Report
 
 DATA_SLOTS = 4  # RobotStatus.allocator_data is float64[4]
+
+
+def _sequence(code: str, values: np.ndarray, dtype: type) -> array.array:
+    """An unbounded sequence field from an array in one copy (the generated setters take
+    array.array as is, but check a numpy array element by element in Python)."""
+    out = array.array(code)
+    out.frombytes(np.ascontiguousarray(values, dtype).tobytes())
+    return out
 
 
 def status(step: int, row: int, packets: Packets, decision: Decision, pose: np.ndarray, carrying: bool,
@@ -29,11 +39,11 @@ def status(step: int, row: int, packets: Packets, decision: Decision, pose: np.n
     msg.demand_belief = np.asarray(decision.demand_belief[row], np.float64)
     if len(packets):
         known = np.flatnonzero(packets.heard[row] >= 0)
-        msg.known_ids = known.astype(np.uint16)
-        msg.known_tasks = packets.task[row, known].astype(np.int8)
-        msg.known_states = packets.state[row, known].astype(np.uint8)
-        msg.known_work = packets.work[row, known].astype(np.uint32).ravel()
-        msg.known_heard_step = packets.heard[row, known].astype(np.uint32)
+        msg.known_ids = _sequence("H", known, np.uint16)
+        msg.known_tasks = _sequence("b", packets.task[row, known], np.int8)
+        msg.known_states = _sequence("B", packets.state[row, known], np.uint8)
+        msg.known_work = _sequence("I", packets.work[row, known].ravel(), np.uint32)
+        msg.known_heard_step = _sequence("I", packets.heard[row, known], np.uint32)
         data = np.zeros(DATA_SLOTS)
         data[: packets.data.shape[1]] = packets.data[row]
         msg.allocator_data = data

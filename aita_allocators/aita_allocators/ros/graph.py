@@ -17,6 +17,7 @@ profiles themselves are in :mod:`aita_allocators.ros.qos`; this module imports n
 | /world/poses | geometry_msgs/PoseArray | world -> RViz, Foxglove | best effort, depth 1 |
 | /world/markers | visualization_msgs/MarkerArray | world -> RViz, Foxglove | best effort, depth 1 |
 | /nest/report (service) | aita_msgs/srv/Report | robots -> nest | services default |
+| /nest/ready | std_msgs/UInt32 (the nest's PID) | nest -> world | reliable + transient local, depth 1 |
 
 Why reliable where the radio models loss: loss, range and capacity are applied by the radio
 node with seeded draws; the transport itself must not lose a packet on top, or runs stop
@@ -37,6 +38,9 @@ MARKERS = "/world/markers"
 RADIO_STATS = "/radio/stats"
 NEST_VIEW = "/nest/demand_supply"
 REPORT_SERVICE = "/nest/report"
+# A nest process announces here (its PID) once every robot's client has found its service;
+# the world waits for a new PID after a respawn.
+NEST_READY = "/nest/ready"
 
 CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
 WORLD_STEP_TYPE = "aita_msgs/msg/WorldStep"

@@ -52,6 +52,7 @@ class RobotNode(Node):
         self.rejected = Rejections(self.get_logger())
         self.done_step = -1
         self.pending_steps = exp.ros.pending_steps
+        self.report_timeout_s = exp.ros.report_timeout_s
         r = self.robot
         self.create_subscription(RobotSensing, graph.sensing_topic(r), self._on_sensing, qos.STATE)
         if self.talks:
@@ -131,15 +132,23 @@ class RobotNode(Node):
             status.robot_id = self.robot
             self.status_pub.publish(status)
         answer = convert.assignment(step, self.robot, decision)
-        if self.report_client is not None and live and bool(decision.report[0]):
+        if self.report_client is not None and live and bool(decision.report[0]) and not sensing.nest_down:
             self.busy_step = step
             future = self.report_client.call_async(convert.report_request(step, self.robot, decision, sensing))
-            future.add_done_callback(lambda f: self._on_reply(f, answer))
+            # A nest that died unannounced never answers: after the timeout the report counts as lost.
+            timer = self.create_timer(self.report_timeout_s, lambda: self._on_reply(future, answer, timer, True))
+            future.add_done_callback(lambda f: self._on_reply(f, answer, timer, False))
             return
         self._publish(answer)
 
-    def _on_reply(self, future: Any, answer: Assignment) -> None:
-        self.reply = future.result()
+    def _on_reply(self, future: Any, answer: Assignment, timer: Any, timed_out: bool) -> None:
+        if self.busy_step != answer.step:
+            return  # answered already (the reply raced the timeout)
+        self.destroy_timer(timer)
+        if timed_out:
+            future.cancel()
+            self.rejected.drop("reply", "no reply within ros.report_timeout_s: the report counts as lost")
+        self.reply = None if timed_out else future.result()
         self.busy_step = None
         self._publish(answer)
 

@@ -79,11 +79,18 @@ class Simulation:
             counts.add(delivery.counts)
         if recorder is not None:
             recorder.statuses(k, world, packets, decision, live)
-        if self.centre is not None:
+        faults = self.exp.world.faults
+        if self.centre is not None and k == faults.nest_up_at:
+            # The respawned nest process starts with an empty table.
+            self.centre = InformationCentre(self.exp.allocator_params, self.context)
+        if self.centre is not None and faults.nest_reachable(k):
             counts.add(self._reports(k, decision, live, obs))
             if recorder is not None:
                 view = self.centre.view(k)
                 recorder.nest(k, view.demand, view.supply)
+        elif self.centre is not None:
+            # Nothing reaches a nest that is down, and nobody is there to count it.
+            self.reply = NestReply.nothing(self.ids.shape[0])
         if recorder is not None:
             recorder.radio(k, counts)
         world.step(decision.task, decision.state, decision.go_home)

@@ -7,11 +7,18 @@ is marked unresponsive: it stands still and stops counting, and the run goes on;
 gets its sensing, and is readmitted when it answers a step in time), execute them, and go on
 with k+1. At the end
 condition it publishes the final demand/supply and snapshot, then /world/finished, and exits.
+
+A scheduled nest outage (faults.nest_down_at / nest_up_at) is executed by the launcher: the
+world prints ``world: nest down at step k`` and waits for the launcher's line on stdin (the
+nest process is dead) before step k; at ``nest up`` it waits for the line (respawned) and
+then for the new nest's /nest/ready, so the outage covers exactly the scheduled steps.
 """
 from __future__ import annotations
 
 import argparse
+import queue
 import sys
+import threading
 import time
 from typing import Any
 
@@ -20,6 +27,7 @@ from geometry_msgs.msg import Pose, PoseArray
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
+from std_msgs.msg import UInt32
 from visualization_msgs.msg import Marker, MarkerArray
 
 from aita_allocators.algorithms import available
@@ -72,6 +80,17 @@ class WorldNode(Node):
                      "go_home": np.zeros(self.n, bool)}
         self.waiting_since = 0.0
         self.resent = 0
+        self._transition_done = -1
+        # The nest outage: which nest instance (its PID) is up, and what the step waits for.
+        self.faults = exp.world.faults
+        self.nest_pid: int | None = None
+        self.old_nest_pid: int | None = None
+        self.holding: str | None = None
+        self.control: queue.Queue[str] = queue.Queue()
+        if self.caita or self.faults.nest_down_at is not None:
+            self.create_subscription(UInt32, graph.NEST_READY, self._on_nest_ready, qos.LATCHED)
+        if self.faults.nest_down_at is not None:
+            threading.Thread(target=self._read_control, daemon=True).start()
         self.started = False
         self.finished = False
         self.wall_started = 0.0
@@ -87,8 +106,33 @@ class WorldNode(Node):
         ok &= self.step_pub.get_subscription_count() >= int(self.talks) + int(self.caita)
         return bool(ok)
 
+    def _read_control(self) -> None:
+        for line in sys.stdin:
+            self.control.put(line.strip())
+
+    def _on_nest_ready(self, msg: UInt32) -> None:
+        self.nest_pid = int(msg.data)
+
+    def _hold(self) -> bool:
+        """True while a nest outage's transition is still in progress."""
+        if self.holding in ("down", "up"):
+            try:
+                self.control.get_nowait()
+            except queue.Empty:
+                return True
+            self.holding = "respawned" if self.holding == "up" else None
+        if self.holding == "respawned":
+            if self.nest_pid is None or self.nest_pid == self.old_nest_pid or not self._graph_ready():
+                return True
+            self.holding = None
+        return False
+
     def _tick(self) -> None:
         if self.finished:
+            return
+        if self.holding is not None:
+            if not self._hold():
+                self._publish_step()
             return
         if not self.started:
             if self._graph_ready():
@@ -118,6 +162,13 @@ class WorldNode(Node):
     def _publish_step(self) -> None:
         w, s = self.world, self.world.state
         k = s.step
+        if self.holding is None and k in (self.faults.nest_down_at, self.faults.nest_up_at) \
+                and self._transition_done != k:
+            self._transition_done = k
+            self.holding = "down" if k == self.faults.nest_down_at else "up"
+            self.old_nest_pid = self.nest_pid
+            print(f"world: nest {self.holding} at step {k}", flush=True)
+            return
         live = w.live
         self.clock_pub.publish(messages.clock(k, self.dt))
         self.step_pub.publish(messages.world_step(s, live, self.dt))
@@ -137,12 +188,14 @@ class WorldNode(Node):
     def _send_sensing(self, robots: Any) -> None:
         w, s = self.world, self.world.state
         live, areas = w.live, w.areas()
+        reachable = self.faults.nest_reachable(s.step)
         for i in robots:
             msg = RobotSensing(step=s.step, robot_id=int(i), carrying=bool(s.carrying[i] >= 0), area=int(areas[i]),
                                active=bool(live[i]))
             msg.pose.x, msg.pose.y, msg.pose.theta = float(s.pos[i, 0]), float(s.pos[i, 1]), float(s.heading[i])
             msg.work_done = s.work[i].astype(np.uint32)
             msg.visible_resources = 0
+            msg.nest_down = not reachable
             self.sensing_pubs[i].publish(msg)
 
     def _on_assignment(self, msg: Assignment) -> None:

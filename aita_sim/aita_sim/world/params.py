@@ -61,10 +61,28 @@ class WorkforceParams:
 
 @dataclass(frozen=True)
 class FaultParams:
-    """Robots that fail (stop moving and answering) at a step."""
+    """Robots that fail (stop moving and answering) at a step, and the nest going down and
+    coming back (its process killed and respawned in the ROS engine)."""
 
     fail_at: int | None
     fail_robots: tuple[int, ...]
+    # Step the nest goes down: no report reaches it, robots keep their last assignment.
+    nest_down_at: int | None
+    # Step it is back, with an empty table (a restarted process remembers nothing); null: never.
+    nest_up_at: int | None
+
+    def validate(self, prefix: str) -> None:
+        if self.nest_down_at is not None:
+            require(self.nest_down_at >= 1, sub(prefix, "nest_down_at"), "must be >= 1 (after the start)")
+        if self.nest_up_at is not None:
+            require(self.nest_down_at is not None and self.nest_up_at > self.nest_down_at, sub(prefix, "nest_up_at"),
+                    "must come after nest_down_at")
+
+    def nest_reachable(self, step: int) -> bool:
+        """Whether reports of this step can reach the nest."""
+        if self.nest_down_at is None or step < self.nest_down_at:
+            return True
+        return self.nest_up_at is not None and step >= self.nest_up_at
 
 
 @dataclass(frozen=True)

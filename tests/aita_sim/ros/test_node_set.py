@@ -51,8 +51,9 @@ def test_ros_run_equals_the_in_process_run(tmp_path: Path, allocator: str) -> No
     assert inproc.returncode == 0, inproc.stderr[-3000:]
     a, b = json.loads(ros.stdout), json.loads(inproc.stdout)
     assert a["engine"] == "ros" and b["engine"] == "inproc"
+    world_log = (tmp_path / "ros" / "logs" / "world.log").read_text()  # says when a robot was late
     for key in set(a) - {"engine", "wall_s"}:
-        assert a[key] == b[key], (key, a[key], b[key])
+        assert a[key] == b[key], (key, a[key], b[key], world_log[-2000:])
     assert a["steps"] == 150
     # Nothing of the node set survives the launcher.
     assert processes_mentioning(str(tmp_path / "ros")) == []
@@ -265,6 +266,29 @@ def test_robots_killed_mid_run_leave_a_run_that_completes_like_in_process(tmp_pa
     assert steps and max(steps) == 150  # the bag shows robot 2 falling silent at its failure
 
 
+@pytest.mark.parametrize("allocator", ["caita", "daita"])
+def test_the_nest_killed_and_respawned_mid_run(tmp_path: Path, allocator: str) -> None:
+    """faults.nest_down_at SIGKILLs the nest process and nest_up_at respawns it: CAITA robots
+    keep their assignments while it is down and are served again after; DAITA is unaffected;
+    both runs equal the in-process runs with the same outage."""
+    args = ["--robots", "8", "--steps", "700", "--allocator", allocator, "--set", "run.target_processed=null",
+            "--set", "faults.nest_down_at=200", "--set", "faults.nest_up_at=450", "--quiet", "--no-figures"]
+    ros = aita("run", "--engine", "ros", *args, "--out", str(tmp_path / "ros"), timeout=300)
+    assert ros.returncode == 0, ros.stderr[-3000:]
+    inproc = aita("run", "--engine", "inproc", *args, "--out", str(tmp_path / "inproc"))
+    a, b = json.loads(ros.stdout), json.loads(inproc.stdout)
+    for key in set(a) - {"engine", "wall_s"}:
+        assert a[key] == b[key], (key, a[key], b[key])
+    if allocator == "caita":
+        from rosbags.highlevel import AnyReader
+
+        with AnyReader([tmp_path / "ros" / "bag"]) as reader:
+            views = [reader.deserialize(raw, c.msgtype).step for c, _, raw in reader.messages()
+                     if c.topic == "/nest/demand_supply"]
+        assert views and not [s for s in views if 200 <= s < 450]  # nobody there to publish
+        assert max(views) >= 690  # the respawned nest serves again
+
+
 def test_a_stalled_robot_is_marked_unresponsive_and_readmitted_when_it_resumes(tmp_path: Path) -> None:
     """SIGSTOP one robot's process past the lock-step timeout: the world goes on without it;
     SIGCONT: it answers again and is readmitted; the run completes."""
@@ -272,7 +296,8 @@ def test_a_stalled_robot_is_marked_unresponsive_and_readmitted_when_it_resumes(t
     launcher = subprocess.Popen([sys.executable, "-m", "aita_tools.cli", "run", "--engine", "ros", "--robots", "4",
                                  "--steps", "1500", "--set", "run.target_processed=null", "--set",
                                  "ros.robots_per_process=1", "--set", "ros.memory_sample_s=0.1", "--set", "ros.step_timeout_s=1.0", "--set",
-                                 "ros.resend_s=0.2", "--quiet", "--no-figures", "--out", str(out)],
+                                 "ros.resend_s=0.2", "--set", "ros.report_timeout_s=0.5", "--quiet", "--no-figures",
+                                 "--out", str(out)],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + 90
