@@ -145,6 +145,21 @@ allocators:
   daita:
     # Steps between two AITA rounds of a robot (gossip needs a few steps to spread news).
     round_period: 10
+  daita_sigmoid:
+    # DAITA with sigmoid feedback: P(LACK) = 1 / (1 + exp(-lam q)) of the believed deficit q.
+    round_period: 10
+    aita: {feedback: {kind: sigmoid, lam: 1.0}}
+  daita_confirmed:
+    # DAITA that joins, climbs, steps down or leaves only on two agreeing feedback samples.
+    round_period: 10
+    aita: {feedback: {kind: sigmoid, lam: 1.0}}
+  daita_plus:
+    # DAITA with the thesis' future-work ideas. reassign_every: every N steps all free robots
+    # rest and are reassigned from scratch (null: never); idle_random: a resting robot that
+    # believes every task satisfied takes a random task instead of idling.
+    round_period: 10
+    reassign_every: 3000
+    idle_random: true
   rnd:
     # A free robot draws a new uniformly random task every this many steps (thesis: 600).
     period: 600

@@ -3,6 +3,12 @@
 # Each group sets what its experiment changes relative to default.yaml (experiment 1).
 extends: default.yaml
 
+# Statuses every 50 steps (5 s) instead of 10 keep 310 recorded runs affordable: the completion
+# and squared-error metrics come from the per-step demand/supply and are not affected; the
+# labour and perception series are sampled 5 times more coarsely.
+record:
+  status_every: 50
+
 sweep:
   seeds: [0, 1, 2, 3, 4]
   groups:

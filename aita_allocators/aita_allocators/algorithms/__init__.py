@@ -32,10 +32,19 @@ def make_params(name: str, section: Mapping[str, Any], aita: Mapping[str, Any] |
     params_cls = classes[name].Params
     data = dict(section)
     if "aita" in getattr(params_cls, "__dataclass_fields__", {}) and aita is not None:
-        data["aita"] = aita
+        # An allocator's own ``aita:`` entries override the shared section (its variants).
+        data["aita"] = _merged(aita, section.get("aita") or {})
     return build(params_cls, data, f"allocators.{name}")
 
 
 def create(name: str, params: object, context: Context) -> Allocator[Any]:
     """An allocator instance for one run."""
     return available()[name](params, context)
+
+
+def _merged(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
+    out = dict(base)
+    for key, value in override.items():
+        out[key] = _merged(base[key], value) if isinstance(value, Mapping) and isinstance(base.get(key), Mapping) \
+            else value
+    return out

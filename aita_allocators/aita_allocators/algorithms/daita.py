@@ -57,15 +57,18 @@ class Daita(Allocator[DaitaState]):
         supply = memory.supply(obs.step, self.context.gone_after)
         params: DaitaParams = self.params  # type: ignore[assignment]
         free = ~obs.carrying & obs.active & (obs.step % params.round_period == 0)
-        if free.any():
-            new = aita_step(state.aita, demand - supply, obs.robot_ids, obs.step, self.rng, params.aita, free)
-        else:
-            new = state.aita
+        new = self._round(state, demand - supply, obs, free) if free.any() else state.aita
         memory.note_self(obs.step, new.task, new.state, obs.work_done)
         batch = obs.robot_ids.shape[0]
         decision = Decision(task=new.task, state=new.state, potential=new.potential,
                             go_home=np.zeros(batch, bool), report=np.zeros(batch, bool), demand_belief=demand)
-        return DaitaState(new, memory), decision
+        state.aita = new
+        return state, decision
+
+    def _round(self, state: DaitaState, deficit: np.ndarray, obs: Observation, free: np.ndarray) -> AitaState:
+        """One AITA round of the free robots on their believed deficits (variants override)."""
+        params: DaitaParams = self.params  # type: ignore[assignment]
+        return aita_step(state.aita, deficit, obs.robot_ids, obs.step, self.rng, params.aita, free)
 
     def packets(self, state: DaitaState) -> Packets:
         """The whole memory of each hosted robot."""
