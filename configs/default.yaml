@@ -160,6 +160,17 @@ allocators:
     round_period: 10
     reassign_every: 3000
     idle_random: true
+  cbaa:
+    # Consensus-based auction on units of demand: bids are delivered units on the task (plus
+    # stickiness for the held one); a round every round_period steps.
+    round_period: 10
+    stickiness: 2.0
+  nest_auction:
+    # MURDOCH-style nest auction: CAITA's reporting, contracts renewed by reports.
+    report_period: 600
+    report_interval: 5
+    # Steps a contract lasts unless renewed (longer than report_period).
+    contract_steps: 900
   rnd:
     # A free robot draws a new uniformly random task every this many steps (thesis: 600).
     period: 600

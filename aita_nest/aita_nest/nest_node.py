@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 from rclpy.node import Node
 
-from aita_allocators.algorithms.information_centre import InformationCentre
+from aita_allocators.algorithms import create_centre, uses_nest
 from aita_allocators.core.interface import Context
 from aita_allocators.core.random import CounterRandom, Stream
 from aita_allocators.ros import convert, graph, qos
@@ -37,7 +37,9 @@ class NestNode(Node):
         self.exp = exp
         rng = CounterRandom(exp.run.seed)
         context = Context(roster=exp.run.robots, demand=exp.demand, gone_after=exp.run.gone_after, rng=rng)
-        self.centre = InformationCentre(exp.allocator_params, context)  # type: ignore[arg-type]
+        # Under allocators without a nest side the node idles (it still announces itself).
+        self.centre = create_centre(exp.run.allocator, exp.allocator_params, context) \
+            if uses_nest(exp.run.allocator) else None
         self.medium = Medium(exp.radio, rng)
         self.stats_pub = self.create_publisher(RadioStats, graph.RADIO_STATS, qos.COUNTERS)
         self.view_pub = self.create_publisher(DemandSupply, graph.NEST_VIEW, qos.COUNTERS)
@@ -46,7 +48,7 @@ class NestNode(Node):
         self.rejected = Rejections(self.get_logger())
         self.latest_step = 0
         self.ready_pub = self.create_publisher(UInt32, graph.NEST_READY, qos.LATCHED)
-        self.clients_needed = exp.run.robots if exp.run.allocator == "caita" else 0
+        self.clients_needed = exp.run.robots if uses_nest(exp.run.allocator) else 0
         self._timer = self.create_timer(0.05, self._tick)
 
     def _tick(self) -> None:
@@ -60,12 +62,14 @@ class NestNode(Node):
 
     def _on_step(self, msg: WorldStep) -> None:
         step = int(msg.step)
-        if step % self.exp.record.status_every == 0:
+        if self.centre is not None and step % self.exp.record.status_every == 0:
             view = self.centre.view(step)
             self.view_pub.publish(messages.demand_supply(step, self.exp.run.dt, view.demand, view.supply, 0))
 
     def _on_report(self, request: Report.Request, response: Report.Response) -> Report.Response:
         problem = report_problem(request, self.exp.run.robots, self.latest_step)
+        if problem is None and self.centre is None:
+            problem = f"allocator {self.exp.run.allocator} has no nest side"
         if problem is not None:
             self.rejected.drop("report", problem)
             response.delivered = False

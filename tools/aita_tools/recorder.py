@@ -16,6 +16,7 @@ from typing import Any
 
 from rclpy.node import Node
 
+from aita_allocators.algorithms import uses_nest
 from aita_allocators.ros import graph, qos
 from aita_allocators.ros.runtime import load_experiment_file, message_class, node_main
 from aita_allocators.ros.validate import Rejections, status_problem
@@ -45,7 +46,7 @@ class RecorderNode(Node):
         exp = load_experiment_file(str(self.get_parameter("config_file").value))
         self.dt_ns = int(round(exp.run.dt * 1e9))
         self.status_every = exp.record.status_every
-        topics = graph.recorded_topics(exp.run.robots, exp.run.allocator == "caita")
+        topics = graph.recorded_topics(exp.run.robots, uses_nest(exp.run.allocator))
         from aita_allocators.algorithms import available
 
         # What must be in before the bag can close: the world's last step, and the radio's

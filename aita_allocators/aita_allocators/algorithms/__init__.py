@@ -42,6 +42,20 @@ def create(name: str, params: object, context: Context) -> Allocator[Any]:
     return available()[name](params, context)
 
 
+def uses_nest(name: str) -> bool:
+    """Whether the robots of allocator ``name`` report to the nest."""
+    return available()[name].centre is not None
+
+
+def create_centre(name: str, params: object, context: Context) -> Any:
+    """The nest-side logic of allocator ``name`` (see :attr:`Allocator.centre`)."""
+    path = available()[name].centre
+    if path is None:
+        raise ValueError(f"allocator {name!r} has no nest side")
+    module, _, cls = path.partition(":")
+    return getattr(importlib.import_module(module), cls)(params, context)
+
+
 def _merged(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
     out = dict(base)
     for key, value in override.items():

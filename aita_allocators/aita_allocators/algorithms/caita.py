@@ -51,6 +51,7 @@ class Caita(Allocator[CaitaState]):
     name = "caita"
     Params = CaitaParams
     broadcasts = False
+    centre = "aita_allocators.algorithms.information_centre:InformationCentre"
 
     def initial_state(self, robot_ids: np.ndarray) -> CaitaState:
         """Resting, never reported."""

@@ -116,6 +116,9 @@ class Allocator(ABC, Generic[S]):
     data_width: ClassVar[int] = 0
     #: True for allocators that broadcast (and so use the radio) every step.
     broadcasts: ClassVar[bool] = True
+    #: "module:Class" of the nest-side logic for allocators whose robots report to the nest
+    #: (served by the nest node, or the in-process engine); None for the others.
+    centre: ClassVar[str | None] = None
 
     def __init__(self, params: object, context: "Context") -> None:
         self.params = params

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 from rclpy.node import Node
 
-from aita_allocators.algorithms import create
+from aita_allocators.algorithms import create, uses_nest
 from aita_allocators.core.interface import Context
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import convert, graph, qos
@@ -44,7 +44,7 @@ class RobotNode(Node):
         self.allocator = create(exp.run.allocator, exp.allocator_params, context)
         self.state = self.allocator.initial_state([self.robot])
         self.talks = self.allocator.broadcasts
-        self.caita = exp.run.allocator == "caita"
+        self.caita = uses_nest(exp.run.allocator)
         self.sensing: dict[int, RobotSensing] = {}
         self.inbox: dict[int, RadioPacket] = {}
         self.reply: Report.Response | None = None

@@ -16,8 +16,8 @@ from typing import Any, Callable
 
 import numpy as np
 
-from aita_allocators.algorithms import create
-from aita_allocators.algorithms.information_centre import InformationCentre, Reports
+from aita_allocators.algorithms import create, create_centre, uses_nest
+from aita_allocators.algorithms.information_centre import Reports
 from aita_allocators.core.demand import demand_from_work
 from aita_allocators.core.interface import Context, Inbox, NestReply, Observation
 from aita_allocators.core.random import CounterRandom, Stream
@@ -48,7 +48,8 @@ class Simulation:
         self.world = World(exp.world, n, self.rng)
         self.context = Context(roster=n, demand=exp.demand, gone_after=exp.run.gone_after, rng=self.rng)
         self.allocator = create(exp.run.allocator, exp.allocator_params, self.context)
-        self.centre = InformationCentre(exp.allocator_params, self.context) if exp.run.allocator == "caita" else None
+        self.centre = create_centre(exp.run.allocator, exp.allocator_params, self.context) \
+            if uses_nest(exp.run.allocator) else None
         self.medium = Medium(exp.radio, self.rng)
         self.ids = np.arange(n)
         self.state = self.allocator.initial_state(self.ids)
@@ -82,7 +83,7 @@ class Simulation:
         faults = self.exp.world.faults
         if self.centre is not None and k == faults.nest_up_at:
             # The respawned nest process starts with an empty table.
-            self.centre = InformationCentre(self.exp.allocator_params, self.context)
+            self.centre = create_centre(self.exp.run.allocator, self.exp.allocator_params, self.context)
         if self.centre is not None and faults.nest_reachable(k):
             counts.add(self._reports(k, decision, live, obs))
             if recorder is not None:

@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 from rclpy.serialization import serialize_message
 
+from aita_allocators.algorithms import uses_nest
 from aita_allocators.core.interface import Decision, Packets
 from aita_sim.config import Experiment
 from aita_sim.radio import RadioCounts
@@ -23,7 +24,7 @@ class StepRecorder:
     def __init__(self, path: Path, exp: Experiment) -> None:
         self.exp = exp
         self.dt = exp.run.dt
-        self.caita = exp.run.allocator == "caita"
+        self.caita = uses_nest(exp.run.allocator)
         self.bag = BagWriter(path, topics.recorded_topics(exp.run.robots, self.caita))
 
     def __enter__(self) -> "StepRecorder":

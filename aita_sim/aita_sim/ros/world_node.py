@@ -30,7 +30,7 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import UInt32
 from visualization_msgs.msg import Marker, MarkerArray
 
-from aita_allocators.algorithms import available
+from aita_allocators.algorithms import available, uses_nest
 from aita_allocators.core.demand import demand_from_work
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import graph, qos
@@ -56,7 +56,7 @@ class WorldNode(Node):
         self.dt = exp.run.dt
         self.world = World(exp.world, self.n, CounterRandom(exp.run.seed))
         self.talks = available()[exp.run.allocator].broadcasts
-        self.caita = exp.run.allocator == "caita"
+        self.caita = uses_nest(exp.run.allocator)
         self.clock_pub = self.create_publisher(Clock, graph.CLOCK, qos.COUNTERS)
         self.step_pub = self.create_publisher(WorldStep, graph.WORLD_STEP, qos.COUNTERS)
         self.demand_pub = self.create_publisher(DemandSupply, graph.DEMAND_SUPPLY, qos.COUNTERS)

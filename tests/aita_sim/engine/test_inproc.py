@@ -7,6 +7,8 @@ import json
 from pathlib import Path
 
 import pytest
+
+from aita_allocators.algorithms import available
 from rosbags.highlevel import AnyReader
 
 from aita_sim import run_folder
@@ -23,7 +25,7 @@ def run_to(tmp: Path, exp) -> tuple[Path, dict]:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("allocator", ["caita", "daita", "gta", "psi", "rnd", "threshold"])
+@pytest.mark.parametrize("allocator", sorted(available()))
 def test_every_allocator_processes_resources(tmp_path, experiment, allocator) -> None:
     exp = experiment(*SHORT, allocator=allocator)
     _, summary = run_to(tmp_path, exp)
@@ -33,7 +35,7 @@ def test_every_allocator_processes_resources(tmp_path, experiment, allocator) ->
                 "perception_error_mean", "messages", "steps", "wall_s", "robots", "allocator", "seed", "engine"}
     assert expected <= set(summary)
     assert set(summary["messages"]) == {"sent", "lost", "out_of_range", "dropped_capacity", "delivered"}
-    if allocator in ("daita", "gta", "psi", "threshold", "caita"):
+    if allocator != "rnd":
         assert summary["perception_error_mean"] is not None and summary["messages"]["sent"] > 0
     if allocator == "rnd":
         assert summary["messages"]["sent"] == 0 and summary["perception_error_mean"] is None

@@ -16,6 +16,8 @@ from pathlib import Path
 
 import pytest
 
+from aita_allocators.algorithms import available
+
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 SHORT = ["--robots", "8", "--steps", "150", "--set", "run.target_processed=null", "--quiet", "--no-figures"]
@@ -42,7 +44,7 @@ def processes_mentioning(text: str) -> list[int]:
     return found
 
 
-@pytest.mark.parametrize("allocator", ["daita", "caita", "gta", "psi", "rnd", "threshold"])
+@pytest.mark.parametrize("allocator", sorted(available()))
 def test_ros_run_equals_the_in_process_run(tmp_path: Path, allocator: str) -> None:
     before = shm_files()
     ros = aita("run", "--engine", "ros", "--allocator", allocator, *SHORT, "--out", str(tmp_path / "ros"))
