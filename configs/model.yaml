@@ -20,6 +20,8 @@ model:
   # Optional removal of a fraction of the workers at a round.
   remove_at: null
   remove_fraction: 0.5
+  # Act only on two agreeing feedback samples (noise-tolerant variant) instead of one.
+  confirmed: false
   convergence:
     # Converged: every task within max(tolerance_min, tolerance_fraction * d) for `window` rounds.
     window: 20

@@ -25,6 +25,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--noise", choices=["exact", "threshold", "sigmoid"], help="feedback kind")
     parser.add_argument("--lam", type=float, help="sigmoid steepness")
     parser.add_argument("--gamma", type=float, help="threshold-noise half-width")
+    parser.add_argument("--confirmed", action="store_true", default=None,
+                        help="act only on two agreeing feedback samples (noise-tolerant AITA)")
     parser.add_argument("--lack-at-zero", action="store_true", default=None, help="tie rule: q = 0 is a lack")
     parser.add_argument("--step-at", type=int, help="round at which the demand changes")
     parser.add_argument("--demand-after", help="demand after --step-at, comma separated")
@@ -69,6 +71,8 @@ def _config(args: argparse.Namespace) -> dict[str, Any]:
             feedback[option] = getattr(args, option)
     if args.lack_at_zero:
         feedback["lack_at_zero"] = True
+    if args.confirmed:
+        model["confirmed"] = True
     return data
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aita_allocators.core.aita import AitaParams, AitaState, aita_step
+from aita_allocators.core.confirmed import confirmed_step
 from aita_allocators.core.random import CounterRandom, Stream
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, is_working, supply
@@ -51,6 +52,8 @@ class ModelParams:
     # Remove this fraction of the workers at round remove_at.
     remove_at: int | None
     remove_fraction: float
+    # Act only on two agreeing feedback samples (core/confirmed.py) instead of AITA's one.
+    confirmed: bool
     convergence: ConvergenceParams
 
     def validate(self, prefix: str) -> None:
@@ -117,6 +120,7 @@ def run(params: ModelParams, aita: AitaParams, robots: int, seed: int) -> ModelR
     demands = np.zeros((params.rounds, N_TASKS))
     switches = 0
     doing = np.full(robots, NO_TASK, np.int8)
+    last_lack = np.zeros((robots, N_TASKS), bool)
     for r in range(params.rounds):
         if params.remove_at is not None and r == params.remove_at:
             workers = np.flatnonzero(present & is_working(colony.state))
@@ -126,7 +130,11 @@ def run(params: ModelParams, aita: AitaParams, robots: int, seed: int) -> ModelR
         w = supply(colony.task, colony.state, present)
         q = demand - w
         deficits[r], demands[r] = q, demand
-        colony = aita_step(colony, np.broadcast_to(q, (robots, N_TASKS)), ids, r, rng, aita, present)
+        deficit = np.broadcast_to(q, (robots, N_TASKS))
+        if params.confirmed:
+            colony, last_lack = confirmed_step(colony, last_lack, deficit, ids, r, rng, aita, present)
+        else:
+            colony = aita_step(colony, deficit, ids, r, rng, aita, present)
         now = np.where(is_working(colony.state) & present, colony.task, NO_TASK).astype(np.int8)
         switches += int(np.count_nonzero(now != doing))
         doing = now
@@ -163,6 +171,9 @@ def summarise(runs: list[ModelRun], disturbed: bool) -> dict[str, object]:
         "steady_cost": float(np.median(costs)) if costs and majority else None,
         "steady_cost_per_task": float(np.median(costs)) / N_TASKS if costs and majority else None,
         "switches_per_robot": float(np.mean([r.switches_per_robot for r in runs])),
+        # Whether or not a run converged: the squared deficit over its second half (noise
+        # keeps a colony from ever staying within tolerance, yet some settle far closer).
+        "late_cost": float(np.median([(r.deficit[r.deficit.shape[0] // 2:] ** 2).sum(axis=1).mean() for r in runs])),
     }
     if disturbed:
         row["reconverge_median"] = float(np.median(again)) if len(again) * 2 > len(runs) else None
