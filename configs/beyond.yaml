@@ -23,3 +23,7 @@ sweep:
     - allocators: [caita, daita, gta, psi, cbaa, nest_auction, daita_sigmoid, daita_confirmed, daita_plus]
       robots: [40]
       radio.p_noise: [0.0, 0.7, 0.99]
+    # The thesis' third idea, a forager's memory of its last foraging point (a world option).
+    - allocators: [daita, daita_plus]
+      robots: [40]
+      robot.forage_memory_steps: [600]

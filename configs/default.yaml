@@ -55,6 +55,11 @@ robot:
   waypoint_timeout: 400
   # Rounds of pushing overlapping robots apart per step.
   contact_passes: 4
+  # Memory of the last foraging point (the thesis' future work): a forager that picked up a raw
+  # resource within forage_memory_steps steps searches within forage_memory_radius metres of
+  # that point instead of anywhere. 0: no memory (the thesis' robots).
+  forage_memory_steps: 0
+  forage_memory_radius: 1.0
 
 radio:
   # Probability that a transmission is lost (experiments: 0.3).

@@ -141,7 +141,8 @@ def _cell_pairs(pos: np.ndarray, members: np.ndarray, radius: float, head: np.nd
 def choose_goals(k: int, seed_key: np.uint64, live: np.ndarray, carrying: np.ndarray, go_home: np.ndarray,
                  changed: np.ndarray, activity: np.ndarray, pos: np.ndarray, waypoint: np.ndarray,
                  waypoint_step: np.ndarray, carried_stage: np.ndarray, radius: float, reached_m: float,
-                 timeout: int, half_w: float, half_h: float, areas: np.ndarray, stop: np.ndarray) -> None:
+                 timeout: int, half_w: float, half_h: float, areas: np.ndarray, stop: np.ndarray,
+                 forage_point: np.ndarray, forage_step: np.ndarray, memory_steps: int, memory_radius: float) -> None:
     """Waypoints: a searcher draws a new one in its task's area when it reached the old one,
     waited too long, changed activity or the old one lies in the wrong area; a carrier whose
     drop point is unreachable for long gets a new one. Fills ``stop`` (idle at home, or not live)."""
@@ -159,8 +160,15 @@ def choose_goals(k: int, seed_key: np.uint64, live: np.ndarray, carrying: np.nda
         reached = np.sqrt(dx * dx + dy * dy) < reached_m
         wrong = region != FORAGE and area_at(waypoint[i, 0], waypoint[i, 1], areas) != region
         if live[i] and not carries and (reached or stale or changed[i] or wrong):
-            x, y = point_in(region, uniform_at(seed_key, WORLD_STREAM, i, k, 0, SALT_WAYPOINT),
-                            uniform_at(seed_key, WORLD_STREAM, i, k, 1, SALT_WAYPOINT), 2 * radius, half_w, half_h, areas)
+            u0 = uniform_at(seed_key, WORLD_STREAM, i, k, 0, SALT_WAYPOINT)
+            u1 = uniform_at(seed_key, WORLD_STREAM, i, k, 1, SALT_WAYPOINT)
+            if region == FORAGE and memory_steps > 0 and forage_step[i] >= 0 and k - forage_step[i] <= memory_steps:
+                # Back to where the last raw resource was found: a point in the square around it.
+                lo = 2 * radius
+                x = min(max(forage_point[i, 0] + (2 * u0 - 1) * memory_radius, -half_w + lo), half_w - lo)
+                y = min(max(forage_point[i, 1] + (2 * u1 - 1) * memory_radius, -half_h + lo), half_h - lo)
+            else:
+                x, y = point_in(region, u0, u1, 2 * radius, half_w, half_h, areas)
             waypoint[i, 0], waypoint[i, 1], waypoint_step[i] = x, y, k
         idle_home = activity[i] < 0 and not carries and area_at(pos[i, 0], pos[i, 1], areas) == DUMP
         stop[i] = (not live[i]) or idle_home
@@ -284,7 +292,8 @@ def drop(live: np.ndarray, carrying: np.ndarray, pos: np.ndarray, waypoint: np.n
 def pick(k: int, seed_key: np.uint64, live: np.ndarray, carrying: np.ndarray, activity: np.ndarray,
          leaving: np.ndarray, pos: np.ndarray, waypoint: np.ndarray, waypoint_step: np.ndarray,
          res_pos: np.ndarray, res_stage: np.ndarray, res_carrier: np.ndarray, pickup_radius: float,
-         radius: float, half_w: float, half_h: float, areas: np.ndarray) -> None:
+         radius: float, half_w: float, half_h: float, areas: np.ndarray, forage_point: np.ndarray,
+         forage_step: np.ndarray) -> None:
     """A searching robot picks the nearest free resource of its task's stage within reach
     (lower robot ids first when two want the same one) and draws a drop point for it."""
     free = np.flatnonzero((res_carrier < 0) & (res_stage < PROCESSED))
@@ -313,6 +322,8 @@ def pick(k: int, seed_key: np.uint64, live: np.ndarray, carrying: np.ndarray, ac
         if best >= 0:
             carrying[i] = best
             res_carrier[best] = i
+            if res_stage[best] == RAW:
+                forage_point[i, 0], forage_point[i, 1], forage_step[i] = res_pos[best, 0], res_pos[best, 1], k
             x, y = point_in(DROP_AREA[res_stage[best]], uniform_at(seed_key, WORLD_STREAM, i, k, 0, SALT_PICK),
                             uniform_at(seed_key, WORLD_STREAM, i, k, 1, SALT_PICK), 2 * radius, half_w, half_h, areas)
             waypoint[i, 0], waypoint[i, 1], waypoint_step[i] = x, y, k

@@ -43,6 +43,8 @@ class WorldState:
     active: np.ndarray  # bool [N]: in the arena (not removed)
     failed: np.ndarray  # bool [N]: broken down (stands still, never answers)
     leaving: np.ndarray  # bool [N]: removed as soon as it has dropped its load
+    forage_point: np.ndarray  # [N, 2] where the robot last picked up a raw resource
+    forage_step: np.ndarray  # int64 [N] when (-1: never)
     res_pos: np.ndarray  # [M, 2]
     res_stage: np.ndarray  # uint8 [M]
     res_carrier: np.ndarray  # int64 [M]: robot carrying it, or -1
@@ -71,7 +73,8 @@ class World:
             activity=np.full(n, NO_TASK, np.int8), task=np.full(n, NO_TASK, np.int8),
             state=np.zeros(n, np.int8), carrying=np.full(n, -1, np.int64), work=np.zeros((n, N_TASKS), np.uint32),
             distance=np.zeros(n), switches=np.zeros(n, np.int64), active=np.ones(n, bool),
-            failed=np.zeros(n, bool), leaving=np.zeros(n, bool),
+            failed=np.zeros(n, bool), leaving=np.zeros(n, bool), forage_point=np.zeros((n, 2)),
+            forage_step=np.full(n, -1, np.int64),
             res_pos=self._place_resources(m), res_stage=np.full(m, RAW, np.uint8),
             res_carrier=np.full(m, -1, np.int64))
 
@@ -150,7 +153,8 @@ class World:
         carried_stage = s.res_stage[np.maximum(s.carrying, 0)].astype(np.int64)
         kernels.choose_goals(k, key, live, s.carrying, np.asarray(go_home, bool), changed, s.activity, s.pos,
                              s.waypoint, s.waypoint_step, carried_stage, p.radius, p.waypoint_reached,
-                             p.waypoint_timeout, hw, hh, areas, stop)
+                             p.waypoint_timeout, hw, hh, areas, stop, s.forage_point, s.forage_step,
+                             p.forage_memory_steps, p.forage_memory_radius)
         old = s.pos.copy()
         if p.avoidance:
             push = kernels.repulsion(s.pos, s.active, live, p.radius, p.sensor_range, hw, hh)
@@ -163,7 +167,8 @@ class World:
         kernels.drop(live, s.carrying, s.pos, s.waypoint, s.work, s.res_pos, s.res_stage, s.res_carrier,
                      p.waypoint_reached, areas)
         kernels.pick(k, key, live, s.carrying, s.activity, s.leaving, s.pos, s.waypoint, s.waypoint_step,
-                     s.res_pos, s.res_stage, s.res_carrier, p.pickup_radius, p.radius, hw, hh, areas)
+                     s.res_pos, s.res_stage, s.res_carrier, p.pickup_radius, p.radius, hw, hh, areas,
+                     s.forage_point, s.forage_step)
         kernels.carry(s.pos, s.res_pos, s.carrying)
         s.step = k + 1
 

@@ -29,12 +29,19 @@ class RobotParams:
     waypoint_reached: float
     # Rounds of pushing overlapping robots apart per step (more: stiffer crowds, slower steps).
     contact_passes: int
+    # A forager that picked up a raw resource within this many steps searches near that point
+    # (within forage_memory_radius) rather than anywhere: the thesis' idea of a robot's short
+    # memory of its last foraging point. 0: no memory.
+    forage_memory_steps: int
+    forage_memory_radius: float
 
     def validate(self, prefix: str) -> None:
         for name in ("radius", "wheel_base", "max_speed", "sensor_range", "pickup_radius", "waypoint_reached"):
             require(getattr(self, name) > 0, sub(prefix, name), "must be > 0")
         require(self.waypoint_timeout >= 1, sub(prefix, "waypoint_timeout"), "must be >= 1 step")
         require(self.contact_passes >= 1, sub(prefix, "contact_passes"), "must be >= 1")
+        require(self.forage_memory_steps >= 0, sub(prefix, "forage_memory_steps"), "must be >= 0 (0: off)")
+        require(self.forage_memory_radius > 0, sub(prefix, "forage_memory_radius"), "must be > 0")
 
 
 @dataclass(frozen=True)

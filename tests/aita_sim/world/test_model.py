@@ -168,3 +168,27 @@ def test_same_seed_same_world(experiment, seed) -> None:
     drive(b, 300, 0)
     np.testing.assert_array_equal(a.state.pos, b.state.pos)
     np.testing.assert_array_equal(a.state.res_stage, b.state.res_stage)
+
+
+def test_foragers_with_a_memory_search_near_their_last_find(experiment) -> None:
+    """robot.forage_memory_steps: after picking up a raw resource a forager's next search
+    waypoints lie around that point; without the memory they spread over the arena."""
+    def waypoints(memory_steps: int) -> np.ndarray:
+        world = make_world(experiment, f"robot.forage_memory_steps={memory_steps}", "robot.forage_memory_radius=0.5",
+                           robots=20)
+        s = world.state
+        s.forage_point[:] = (1.0, 1.0)
+        s.forage_step[:] = 0
+        s.res_stage[:] = PROCESSED  # nothing to pick: the robots only search
+        drawn = []
+        for _ in range(200):
+            s.waypoint[:] = s.pos  # reached: every searcher draws a new waypoint this step
+            drive(world, 1, 0)
+            drawn.append(s.waypoint.copy())
+            s.forage_step[:] = s.step  # keep the memory fresh
+        return np.concatenate(drawn)
+
+    near = waypoints(1000)
+    assert (np.abs(near - 1.0) <= 0.5 + 1e-9).all()
+    anywhere = waypoints(0)
+    assert np.abs(anywhere - 1.0).max() > 2.0
