@@ -58,6 +58,41 @@ def table(rows: list[dict[str, Any]]) -> tuple[str, list[tuple[str, float, float
     return "\n".join(lines), ranking
 
 
+def setting_of(row: dict[str, Any]) -> str:
+    """A run's configuration without its allocator: robots and the swept settings."""
+    return row["label"].split(" ", 1)[1] if " " in row["label"] else row["label"]
+
+
+def pivots(rows: list[dict[str, Any]]) -> str:
+    """Allocators (rows) across settings (columns), one table per headline metric; empty when
+    the sweep has a single setting or a single allocator."""
+    ok = [r for r in rows if r.get("status") == "ok"]
+    settings = sorted({setting_of(r) for r in ok}, key=lambda t: (len(t), t))
+    allocators = sorted({r["allocator"] for r in ok})
+    if len(settings) < 2 or len(allocators) < 2:
+        return ""
+    out = ["## Allocators across settings (mean over seeds)", "",
+           "Settings: " + "; ".join(f"**S{i + 1}** = {s}" for i, s in enumerate(settings)) + ".", ""]
+    for key, title, fmt in METRICS[:4]:
+        out += [f"### {title}", "", "| allocator | " + " | ".join(f"S{i + 1}" for i in range(len(settings))) + " |",
+                "|---|" + "---|" * len(settings)]
+        for allocator in allocators:
+            cells = []
+            for setting in settings:
+                members = [r for r in ok if r["allocator"] == allocator and setting_of(r) == setting]
+                values = [m.get(key) for m in members]
+                done = [v for v in values if v is not None]
+                if not members:
+                    cells.append("")
+                elif not done:
+                    cells.append("never")
+                else:
+                    cells.append(fmt.format(np.mean(done)) + ("" if len(done) == len(values) else f" ({len(done)}/{len(values)})"))
+            out.append(f"| {allocator} | " + " | ".join(cells) + " |")
+        out.append("")
+    return "\n".join(out)
+
+
 def write_report(folder: Path) -> Path:
     """Write SWEEP/report.md (and the figures if missing)."""
     rows, config = load_sweep(folder)
@@ -74,6 +109,7 @@ def write_report(folder: Path) -> Path:
              yaml.safe_dump({k: config[k] for k in ("run", "demand", "radio", "workforce", "sweep") if k in config},
                             sort_keys=False).strip(), "```", "",
              "## Results (mean ± sd over seeds)", "", text, "",
+             pivots(rows),
              "## Ranking", "",
              "By completion step (configurations that did not always complete last), then mean squared error:", ""]
     for i, (label, completion, mse) in enumerate(ranked, 1):
