@@ -132,7 +132,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="experiment config (YAML; a name is looked up in configs/; default: default.yaml)")
     run.add_argument("--engine", choices=["ros", "inproc"], default="ros",
                      help="ros: the ROS 2 node set (default); inproc: the fast in-process engine")
-    run.add_argument("--allocator", help="allocator name (caita, daita, gta, psi, rnd, threshold)")
+    run.add_argument("--allocator", help="allocator name (caita, daita, gta, psi, rnd, threshold, cbaa, nest_auction, daita_sigmoid, daita_confirmed, daita_plus)")
     run.add_argument("--robots", type=int, help="number of robots")
     run.add_argument("--seed", type=int, help="random seed")
     run.add_argument("--steps", type=int, help="stop after this many steps at most")
