@@ -50,7 +50,14 @@ def _plot(args: argparse.Namespace) -> int:
         from aita_tools.report_command import load_sweep
 
         rows, config = load_sweep(folder)
-        for figure in plot_sweep(folder, rows, float(config.get("run", {}).get("dt", 0.1))):
+        out = None
+        if args.only:
+            # One experiment of a combined sweep: the runs whose configuration label matches.
+            wanted = [w for w in args.only.split(",") if w]
+            rows = [r for r in rows if any(w in r["label"] for w in wanted)
+                    and not any(x and x in r["label"] for x in (args.exclude or "").split(","))]
+            out = Path(args.out) if args.out else folder / "figures-subset"
+        for figure in plot_sweep(folder, rows, float(config.get("run", {}).get("dt", 0.1)), out):
             print(figure)
         return 0
     bag = folder / "bag"
@@ -151,7 +158,11 @@ def build_parser() -> argparse.ArgumentParser:
     metrics.add_argument("--target", type=int, help="resources that count as completion (default: the run's)")
     plot = add("plot", "Draw figures of a run (arena, or a GIF with --gif), of a sweep, or compare runs.", _plot)
     plot.add_argument("target", nargs="+", help="run folder or sweep folder; several run folders: a comparison")
-    plot.add_argument("--out", help="comparison figure to write (default: compare.png beside the first run)")
+    plot.add_argument("--out", help="comparison figure to write (default: compare.png beside the first run); "
+                      "with --only: the folder for the subset's figures")
+    plot.add_argument("--only", help="sweep: only runs whose configuration label contains this (or any of "
+                      "several, comma separated), e.g. one experiment of configs/thesis.yaml")
+    plot.add_argument("--exclude", help="sweep, with --only: leave out labels containing this (comma separated)")
     plot.add_argument("--step", type=int, help="snapshot nearest this step (default: the last)")
     plot.add_argument("--gif", action="store_true", help="also render an animation of the run")
     plot.add_argument("--fps", type=int, default=10, help="GIF frames per second")

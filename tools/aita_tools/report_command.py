@@ -85,7 +85,8 @@ def pivots(rows: list[dict[str, Any]]) -> str:
                 if not members:
                     cells.append("")
                 elif not done:
-                    cells.append("never")
+                    # Runs without a target never "complete"; that is not a failure.
+                    cells.append("-" if "target_processed=None" in setting else "never")
                 else:
                     cells.append(fmt.format(np.mean(done)) + ("" if len(done) == len(values) else f" ({len(done)}/{len(values)})"))
             out.append(f"| {allocator} | " + " | ".join(cells) + " |")

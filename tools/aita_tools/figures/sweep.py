@@ -230,8 +230,8 @@ def distance_bars(runs: list[dict[str, Any]], out: Path) -> Path:
     return _save(fig, out / "distance.png")
 
 
-def plot_sweep(sweep: Path, rows: list[dict[str, Any]], dt: float) -> list[Path]:
-    """Every figure of a sweep into SWEEP/figures/."""
+def plot_sweep(sweep: Path, rows: list[dict[str, Any]], dt: float, out: Path | None = None) -> list[Path]:
+    """Every figure of a sweep into ``out`` (default SWEEP/figures/)."""
     runs = load_runs(sweep, rows)
     if not runs:
         from aita_tools.errors import UserError
@@ -244,8 +244,8 @@ def plot_sweep(sweep: Path, rows: list[dict[str, Any]], dt: float) -> list[Path]
     counts = _groups(runs, "setting")
     first = max(counts, key=lambda s: (len({r["allocator"] for r in counts[s]}), s == "40 robots"))
     runs.sort(key=lambda r: r["setting"] != first)
-    out = sweep / "figures"
-    out.mkdir(exist_ok=True)
+    out = sweep / "figures" if out is None else out
+    out.mkdir(parents=True, exist_ok=True)
     made = [completion_curves(runs, out, dt), labour_stacks(runs, out, dt), demand_vs_workers(runs, out, dt),
             squared_error(runs, out, dt), switch_histograms(runs, out), distance_bars(runs, out)]
     by_robots = completion_by_robots(runs, out)
