@@ -78,3 +78,14 @@ def experiment():
     from aita_tools.run_command import load_experiment
 
     return lambda *overrides, **kw: load_experiment("default.yaml", list(overrides), **kw)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def no_shared_memory_left_behind():
+    """Fast DDS shared-memory files that this session's processes created and nobody holds
+    any more (a participant killed or torn down without cleanup) are removed at the end."""
+    from aita_tools.launcher import _shm_files, clean_shm
+
+    before = _shm_files()
+    yield
+    clean_shm(before)
