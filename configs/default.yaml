@@ -118,9 +118,6 @@ ros:
   # Steps per topic the recorder remembers to drop duplicates (bounded memory; a replay older
   # than this would be recorded twice).
   duplicate_window: 256
-  # Seconds the recorder waits, once the last step is in, for samples of other writers still in
-  # flight (the nest's last radio counts may be repaired by the reliable protocol after it).
-  recorder_linger_s: 2.0
 
 # AITA, shared by CAITA (the nest runs it), DAITA and the abstract model.
 aita:

@@ -83,8 +83,6 @@ class RosParams:
     respawn_nest: bool
     # Steps per topic the recorder remembers to drop duplicate messages.
     duplicate_window: int
-    # Seconds the recorder waits after the last step's messages for samples still in flight.
-    recorder_linger_s: float
 
     def validate(self, prefix: str) -> None:
         require(self.robots_per_process >= 1, sub(prefix, "robots_per_process"), "must be >= 1")
@@ -95,7 +93,6 @@ class RosParams:
         require(self.memory_sample_s > 0, sub(prefix, "memory_sample_s"), "must be > 0")
         require(self.pending_steps >= 2, sub(prefix, "pending_steps"), "must be >= 2 steps")
         require(self.duplicate_window >= 1, sub(prefix, "duplicate_window"), "must be >= 1 step")
-        require(self.recorder_linger_s >= 0, sub(prefix, "recorder_linger_s"), "must be >= 0 s")
         require(0 < self.report_timeout_s < self.step_timeout_s, sub(prefix, "report_timeout_s"),
                 "must be > 0 and shorter than ros.step_timeout_s (or a robot waiting for a dead nest "
                 "is taken for dead itself)")

@@ -57,7 +57,6 @@ class RecorderNode(Node):
         self.closing: Any = None
         self.roster = exp.run.robots
         self.duplicate_window = exp.ros.duplicate_window
-        self.linger_s = exp.ros.recorder_linger_s
         self.rejected = Rejections(self.get_logger())
         # Per once-per-step topic, the steps recorded lately: a duplicate arrives soon after
         # its original, so a short window catches it and memory stays bounded.
@@ -131,7 +130,7 @@ class RecorderNode(Node):
             return
         # Messages of other topics sent just before the end (the nest's last counts) may still
         # be in flight: linger a moment, then close.
-        self.closing = self.create_timer(self.linger_s, self._close_and_stop)
+        self.closing = self.create_timer(0.5, self._close_and_stop)
 
     def _close_and_stop(self) -> None:
         self.close()

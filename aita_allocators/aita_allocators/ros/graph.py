@@ -6,10 +6,10 @@ profiles themselves are in :mod:`aita_allocators.ros.qos`; this module imports n
 | /clock | rosgraph_msgs/Clock | world -> anyone (sim time) | reliable, depth 10 |
 | /world/step | aita_msgs/WorldStep | world -> radio, nest | reliable, depth 10 |
 | /world/finished | aita_msgs/WorldStep | world -> recorder | reliable + transient local, depth 1 |
-| /robot_<i>/sensing | aita_msgs/RobotSensing | world -> robot i | reliable, depth 100 |
-| /robot_<i>/assignment | aita_msgs/Assignment | robot i -> world | reliable, depth 100 |
+| /robot_<i>/sensing | aita_msgs/RobotSensing | world -> robot i | reliable, depth 10 |
+| /robot_<i>/assignment | aita_msgs/Assignment | robot i -> world | reliable, depth 10 |
 | /robot_<i>/status | aita_msgs/RobotStatus | robot i -> radio, recorder | reliable, depth 10 |
-| /robot_<i>/inbox | aita_msgs/RadioPacket | radio -> robot i | reliable, depth 100 |
+| /robot_<i>/inbox | aita_msgs/RadioPacket | radio -> robot i | reliable, depth 10 |
 | /radio/stats | aita_msgs/RadioStats | radio, nest -> recorder | reliable, depth 100 |
 | /world/demand_supply | aita_msgs/DemandSupply | world -> recorder | reliable, depth 10 |
 | /world/snapshot | aita_msgs/WorldSnapshot | world -> recorder, viewers | reliable + transient local, depth 1 |
