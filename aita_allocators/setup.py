@@ -16,7 +16,8 @@ setup(
     zip_safe=True,
     maintainer="AITA maintainers",
     maintainer_email="maintainers@aita.invalid",
-    description="Task allocators for robot swarms (AITA, CAITA, DAITA, RND, GTA, PSI, response threshold) as pure Python, and the per-robot ROS 2 allocator node.",
+    description=("Task allocators for robot swarms (AITA, CAITA, DAITA, RND, GTA, PSI, response threshold)"
+                 " as pure Python, and the per-robot ROS 2 allocator node."),
     license="MIT",
     entry_points={"console_scripts": []},
 )

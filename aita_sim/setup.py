@@ -16,7 +16,8 @@ setup(
     zip_safe=True,
     maintainer="AITA maintainers",
     maintainer_email="maintainers@aita.invalid",
-    description="The swarm world (arena, Thymio kinematics, dependent tasks, radio medium), the in-process engine and the ROS 2 world and radio nodes.",
+    description=("The swarm world (arena, Thymio kinematics, dependent tasks, radio medium), the in-process"
+                 " engine and the ROS 2 world and radio nodes."),
     license="MIT",
     entry_points={"console_scripts": []},
 )

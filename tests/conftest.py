@@ -1,7 +1,7 @@
 """Test-session setup: DDS stays on loopback and this session gets its own ROS domain."""
 from __future__ import annotations
 
-from aita_tools import dds
+from aita_allocators.ros import dds
 
 # Set before any test imports rclpy; subprocesses started by tests inherit it.
 # Kept at module level so the domain claim lasts for the whole session.
@@ -31,7 +31,8 @@ def aita_params(default_config: dict):
 
 
 def _make_allocator(config: dict, name: str, roster: int, seed: int = 0, gone_after: int = 2000,
-                   demand: tuple[float, float, float] = (10.0, 0.0, 0.0), increase: float = 0.0, demand_period: int = 500,
+                   demand: tuple[float, float, float] = (10.0, 0.0, 0.0), increase: float = 0.0,
+                   demand_period: int = 500,
                    **overrides):
     """An allocator from the default config, with section overrides."""
     from aita_allocators.algorithms import create, make_params
@@ -75,7 +76,7 @@ def observe():
 @pytest.fixture(scope="session")
 def experiment():
     """Factory: an Experiment from configs/default.yaml with ``--set``-style overrides."""
-    from aita_tools.run_command import load_experiment
+    from aita_tools.config_files import load_experiment
 
     return lambda *overrides, **kw: load_experiment("default.yaml", list(overrides), **kw)
 

@@ -11,19 +11,21 @@ import os
 import sys
 from typing import Any
 
-import numpy as np
 from rclpy.node import Node
+from std_msgs.msg import UInt32
 
+from aita_allocators import graph
 from aita_allocators.algorithms import create_centre, uses_nest
 from aita_allocators.core.interface import Context
-from aita_allocators.core.random import CounterRandom, Stream
-from aita_allocators.ros import convert, graph, qos
-from aita_allocators.ros.runtime import load_experiment_file, node_main
+from aita_allocators.core.random import CounterRandom
+from aita_allocators.ros import convert, qos
+from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.validate import Rejections, report_problem
 from aita_msgs.msg import DemandSupply, RadioStats, WorldStep
 from aita_msgs.srv import Report
-from std_msgs.msg import UInt32
-from aita_sim.radio import Medium, RadioCounts
+from aita_sim.config import load_experiment_file
+from aita_sim.nest import exchange
+from aita_sim.radio import Medium
 from aita_sim.recording import messages
 
 
@@ -75,18 +77,12 @@ class NestNode(Node):
             response.delivered = False
             return response
         self.latest_step = int(request.step)
-        step, robot = int(request.step), np.array([request.robot_id], np.int64)
-        counts = RadioCounts(sent=1)
-        response.delivered = False
-        if self.medium.leg(step, robot, Stream.REPORT_LOSS)[0]:
-            replies = self.centre.handle(convert.reports_from_request(request))
-            counts.sent += 1
-            counts.delivered += 1
-            if self.medium.leg(step, robot, Stream.REPLY_LOSS)[0]:
-                convert.fill_response(response, replies)
-                counts.delivered += 1
-        counts.lost = counts.sent - counts.delivered
-        self.stats_pub.publish(RadioStats(step=step, **counts.as_dict()))
+        legs = exchange(self.centre, self.medium, convert.reports_from_request(request))
+        if legs.answered[0]:
+            convert.fill_response(response, legs)
+        else:
+            response.delivered = False
+        self.stats_pub.publish(RadioStats(step=int(request.step), **legs.counts.as_dict()))
         return response
 
 

@@ -1,101 +1,27 @@
 """The experiment config: one typed tree built from YAML, validated before anything starts.
 
-``load_experiment`` reads a file (with ``extends:``), applies ``--set`` overrides and the
-command-line shortcuts, and returns an :class:`Experiment`; every error names its key.
+:func:`experiment_from_mapping` validates a config mapping into an :class:`Experiment` (the
+sections every node shares, :mod:`aita_allocators.run_config`, plus the world's and the
+radio's); every error names its key. Reading files with ``extends:`` and ``--set`` is the
+command line's job (``aita_tools.config_files``); :func:`load_experiment_file` reads a run
+folder's resolved config.
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from pathlib import Path
+from typing import Any
 
-from aita_allocators.algorithms import available, make_params
+import yaml
+
 from aita_allocators.core.aita import AitaParams
 from aita_allocators.core.demand import DemandParams
-from aita_allocators.core.typed_config import ConfigError, build, require, sub
+from aita_allocators.core.typed_config import ConfigError, build, require
+from aita_allocators.run_config import RecordParams, RosParams, RunParams, run_config_from_mapping, section
 from aita_sim.radio import RadioParams
 from aita_sim.world.arena import ArenaParams
 from aita_sim.world.params import FaultParams, RobotParams, WorkforceParams, WorldParams
-
-
-@dataclass(frozen=True)
-class RunParams:
-    """What to run and when to stop."""
-
-    allocator: str
-    robots: int
-    seed: int
-    # Hard stop (steps); the run also stops when target_processed resources are processed.
-    max_steps: int
-    target_processed: int | None
-    # Seconds of simulated time per step.
-    dt: float
-    # Steps of silence after which a robot no longer counts as supply.
-    gone_after: int
-
-    def validate(self, prefix: str) -> None:
-        names = sorted(available())
-        require(self.allocator in names, sub(prefix, "allocator"),
-                f"unknown allocator {self.allocator!r} (known: {', '.join(names)})")
-        require(self.robots >= 1, sub(prefix, "robots"), f"must be >= 1, got {self.robots}")
-        require(self.seed >= 0, sub(prefix, "seed"), "must be >= 0")
-        require(self.max_steps >= 1, sub(prefix, "max_steps"), "must be >= 1")
-        require(self.target_processed is None or self.target_processed >= 1, sub(prefix, "target_processed"),
-                "must be >= 1 or null")
-        require(self.dt > 0, sub(prefix, "dt"), "must be > 0 seconds")
-        require(self.gone_after >= 1, sub(prefix, "gone_after"), "must be >= 1 step")
-
-
-@dataclass(frozen=True)
-class RecordParams:
-    """What the run's bag holds: demand/supply, radio counts and clock every step; robot
-    statuses and world snapshots every few steps (and always at the last step)."""
-
-    status_every: int
-    snapshot_every: int
-
-    def validate(self, prefix: str) -> None:
-        require(self.status_every >= 1, sub(prefix, "status_every"), "must be >= 1 step")
-        require(self.snapshot_every >= 1, sub(prefix, "snapshot_every"), "must be >= 1 step")
-
-
-@dataclass(frozen=True)
-class RosParams:
-    """How the ROS engine lays out its processes."""
-
-    # Robot allocator nodes per process (each process runs an EventsExecutor).
-    robots_per_process: int
-    # Seconds the world waits for a robot's assignment before marking it unresponsive.
-    step_timeout_s: float
-    # Seconds of silence after which the world sends a step's sensing again.
-    resend_s: float
-    # Seconds to wait for the whole node graph to come up.
-    startup_timeout_s: float
-    # Steps between two frames for the viewers' topics.
-    viewer_every: int
-    # Seconds between two samples of every node process's resident memory (logs/memory.csv).
-    memory_sample_s: float
-    # Steps of input a robot node buffers ahead of the step it works on; older input is dropped
-    # (a robot that has fallen this far behind, or stopped, must not grow without bound).
-    pending_steps: int
-    # Seconds a robot waits for the nest's reply before treating the report as lost.
-    report_timeout_s: float
-    # Restart the nest process if it dies outside a scheduled outage.
-    respawn_nest: bool
-    # Steps per topic the recorder remembers to drop duplicate messages.
-    duplicate_window: int
-
-    def validate(self, prefix: str) -> None:
-        require(self.robots_per_process >= 1, sub(prefix, "robots_per_process"), "must be >= 1")
-        require(self.step_timeout_s > 0, sub(prefix, "step_timeout_s"), "must be > 0")
-        require(0 < self.resend_s, sub(prefix, "resend_s"), "must be > 0")
-        require(self.startup_timeout_s > 0, sub(prefix, "startup_timeout_s"), "must be > 0")
-        require(self.viewer_every >= 1, sub(prefix, "viewer_every"), "must be >= 1 step")
-        require(self.memory_sample_s > 0, sub(prefix, "memory_sample_s"), "must be > 0")
-        require(self.pending_steps >= 2, sub(prefix, "pending_steps"), "must be >= 2 steps")
-        require(self.duplicate_window >= 1, sub(prefix, "duplicate_window"), "must be >= 1 step")
-        require(0 < self.report_timeout_s < self.step_timeout_s, sub(prefix, "report_timeout_s"),
-                "must be > 0 and shorter than ros.step_timeout_s (or a robot waiting for a dead nest "
-                "is taken for dead itself)")
 
 
 @dataclass(frozen=True)
@@ -123,22 +49,21 @@ def experiment_from_mapping(data: Mapping[str, Any]) -> Experiment:
     if unknown:
         raise ConfigError(unknown[0], f"unknown section (known: {', '.join(_SECTIONS)})")
     for name in _SECTIONS[:-1]:
-        if name not in data:
-            raise ConfigError(name, "missing section")
-    run = build(RunParams, data["run"], "run")
-    allocators = data["allocators"]
-    if not isinstance(allocators, Mapping) or run.allocator not in allocators:
-        raise ConfigError(f"allocators.{run.allocator}", "missing section for the chosen allocator")
+        section(data, name)
+    shared = run_config_from_mapping(data)
+    run = shared.run
     world = WorldParams(arena=build(ArenaParams, data["arena"], "arena"),
                         robot=build(RobotParams, data["robot"], "robot"),
                         workforce=build(WorkforceParams, data["workforce"], "workforce"),
                         faults=build(FaultParams, data["faults"], "faults"), dt=run.dt)
     for robot in world.faults.fail_robots:
         require(0 <= robot < run.robots, "faults.fail_robots", f"robot {robot} is not in the roster of {run.robots}")
-    return Experiment(run=run, demand=build(DemandParams, data["demand"], "demand"), world=world,
+    return Experiment(run=run, demand=shared.demand, world=world,
                       radio=build(RadioParams, data["radio"], "radio"),
-                      record=build(RecordParams, data["record"], "record"),
-                      ros=build(RosParams, data["ros"], "ros"),
-                      aita=build(AitaParams, data["aita"], "aita"),
-                      allocator_params=make_params(run.allocator, allocators[run.allocator], data["aita"]),
-                      raw=data)
+                      record=shared.record, ros=shared.ros, aita=shared.aita,
+                      allocator_params=shared.allocator_params, raw=data)
+
+
+def load_experiment_file(path: str | Path) -> Experiment:
+    """The validated experiment of a run folder's resolved config file."""
+    return experiment_from_mapping(yaml.safe_load(Path(path).read_text()))

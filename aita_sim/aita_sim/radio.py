@@ -18,7 +18,6 @@ from aita_allocators.core.interface import Inbox, Packets
 from aita_allocators.core.random import CounterRandom, Stream, uniform_at
 from aita_allocators.core.typed_config import require, sub
 
-
 _LOSS, _CAPACITY = int(Stream.RADIO_LOSS), int(Stream.RADIO_CAPACITY)
 
 
@@ -31,7 +30,8 @@ class RadioParams:
     capacity: int
 
     def validate(self, prefix: str) -> None:
-        require(0.0 <= self.p_noise <= 1.0, sub(prefix, "p_noise"), f"must be a probability in [0, 1], got {self.p_noise}")
+        require(0.0 <= self.p_noise <= 1.0, sub(prefix, "p_noise"),
+                f"must be a probability in [0, 1], got {self.p_noise}")
         require(self.comm_range >= 0, sub(prefix, "comm_range"), "must be >= 0 metres")
         require(self.capacity == 1, sub(prefix, "capacity"), "only a capacity of 1 packet per step is modelled")
 
@@ -46,7 +46,7 @@ class RadioCounts:
     dropped_capacity: int = 0
     delivered: int = 0
 
-    def add(self, other: "RadioCounts") -> None:
+    def add(self, other: RadioCounts) -> None:
         """Accumulate another step's counts."""
         for name in ("sent", "lost", "out_of_range", "dropped_capacity", "delivered"):
             setattr(self, name, getattr(self, name) + getattr(other, name))

@@ -9,8 +9,9 @@ from __future__ import annotations
 import copy
 import itertools
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 from aita_allocators.core.typed_config import ConfigError
 from aita_sim.config import Experiment, experiment_from_mapping

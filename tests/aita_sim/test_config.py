@@ -9,7 +9,7 @@ from aita_tools.paths import CONFIG_DIR
 
 @pytest.mark.parametrize("name", ["default.yaml", "exp1.yaml", "exp2.yaml", "exp3.yaml", "noise.yaml", "range.yaml"])
 def test_shipped_configs_validate(experiment, name) -> None:
-    from aita_tools.run_command import load_experiment
+    from aita_tools.config_files import load_experiment
 
     exp = load_experiment(str(CONFIG_DIR / name), [])
     assert exp.run.robots >= 1

@@ -14,8 +14,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from aita_tools.config_files import load_experiment
 from aita_tools.errors import UserError
-from aita_tools.run_command import load_experiment
 
 INPROC_CASES = [(40, "daita"), (40, "caita"), (40, "psi"), (40, "rnd"), (100, "daita"), (100, "rnd"),
                 (1000, "rnd"), (10000, "rnd")]
@@ -55,11 +55,35 @@ def measure_inproc(robots: int, allocator: str, steps: int) -> dict[str, Any]:
             "us_per_robot_step": round(1e6 * wall / (steps * robots), 2), "avoidance": exp.world.robot.avoidance}
 
 
+def bench_ros(args: Any) -> list[dict[str, Any]]:
+    """``aita bench --engine ros``: steps per second of the node set for 10, 40, 100 robots."""
+    import tempfile
+
+    from aita_sim import run_folder
+    from aita_tools.launcher import run_ros
+
+    sizes = [int(v) for v in args.robots.split(",")] if args.robots else [10, 40, 100]
+    rows = []
+    for robots in sizes:
+        steps = args.steps or 300
+        exp = load_experiment("default.yaml", ["run.target_processed=null"], allocator=args.allocator or "daita",
+                              robots=robots, steps=steps)
+        with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp:
+            out = Path(tmp) / "run"
+            run_folder.prepare(out, exp)
+            wall = run_ros(exp, out, progress=False)
+        row = {"engine": "ros", "robots": robots, "allocator": exp.run.allocator, "steps": steps,
+               "steps_per_s": round(steps / wall, 1), "robot_steps_per_s": round(steps * robots / wall, 1)}
+        rows.append(row)
+        print(json.dumps(row) if args.json else
+              f"    ros {robots:>6} {row['allocator']:>9} {row['steps_per_s']:>10.1f} steps/s "
+              f"{row['robot_steps_per_s']:>12.0f} robot-steps/s", flush=True)
+    return rows
+
+
 def main(args: argparse.Namespace) -> int:
     """Run the cases, print JSON lines or a table, write bench.json."""
     if args.engine == "ros":
-        from aita_tools.launcher import bench_ros
-
         rows = bench_ros(args)
     else:
         cases = INPROC_CASES
@@ -79,7 +103,8 @@ def main(args: argparse.Namespace) -> int:
             if args.json:
                 print(json.dumps(row), flush=True)
             else:
-                print(f"{row['engine']:>7} {row['robots']:>6} {row['allocator']:>9} {row['steps_per_s']:>10.1f} steps/s "
+                print(f"{row['engine']:>7} {row['robots']:>6} {row['allocator']:>9} "
+                      f"{row['steps_per_s']:>10.1f} steps/s "
                       f"{row['robot_steps_per_s']:>12.0f} robot-steps/s {row['us_per_robot_step']:>7.2f} us/robot-step",
                       flush=True)
     out = Path(args.out)

@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import argparse
 import sys
-from typing import Callable, NoReturn, Sequence
+from collections.abc import Callable, Sequence
+from typing import NoReturn
 
 from aita_tools.errors import UserError
 
@@ -139,7 +140,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="experiment config (YAML; a name is looked up in configs/; default: default.yaml)")
     run.add_argument("--engine", choices=["ros", "inproc"], default="ros",
                      help="ros: the ROS 2 node set (default); inproc: the fast in-process engine")
-    run.add_argument("--allocator", help="allocator name (caita, daita, gta, psi, rnd, threshold, cbaa, nest_auction, daita_sigmoid, daita_confirmed, daita_plus)")
+    run.add_argument("--allocator", help="allocator name (caita, daita, gta, psi, rnd, threshold, cbaa, "
+                                         "nest_auction, daita_sigmoid, daita_confirmed, daita_plus)")
     run.add_argument("--robots", type=int, help="number of robots")
     run.add_argument("--seed", type=int, help="random seed")
     run.add_argument("--steps", type=int, help="stop after this many steps at most")
@@ -200,7 +202,8 @@ def build_parser() -> argparse.ArgumentParser:
     bag.add_argument("--out", help="recover: folder for the recovered bag (default: BAG-recovered)")
     inspect.add_domain_argument(bag)
 
-    smoke = add("smoke", "Start two ROS 2 processes and prove that custom messages and the report service flow.", _smoke)
+    smoke = add("smoke", "Start two ROS 2 processes and prove that custom messages and the report service flow.",
+                _smoke)
     smoke.add_argument("--messages", type=int, default=20, help="status messages to exchange")
     smoke.add_argument("--timeout", type=float, default=30.0, help="give up after this many seconds")
     return parser

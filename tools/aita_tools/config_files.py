@@ -1,15 +1,19 @@
 """Reading config files: YAML with ``extends:`` (a base file merged underneath), and
-``--set key=value`` overrides. Validation into typed dataclasses happens elsewhere; this
-module only makes the mapping, and names the file or key in every error."""
+``--set key=value`` overrides, and :func:`load_experiment`, which validates the result into
+an :class:`~aita_sim.config.Experiment`. Every error names the file or the key."""
 from __future__ import annotations
 
 import copy
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
 import yaml
 
+from aita_allocators.core.typed_config import ConfigError
+from aita_sim.config import Experiment, experiment_from_mapping
 from aita_tools.errors import UserError
+from aita_tools.paths import config_path
 
 
 def _merge(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
@@ -67,3 +71,17 @@ def apply_overrides(data: dict[str, Any], overrides: Iterable[str]) -> dict[str,
             raise UserError(f"--set {key}: unknown key {key!r}")
         node[parts[-1]] = value
     return out
+
+
+def load_experiment(config: str, overrides: list[str], allocator: str | None = None, robots: int | None = None,
+                    seed: int | None = None, steps: int | None = None) -> Experiment:
+    """Read, override and validate a config; errors name the key."""
+    data = apply_overrides(load(config_path(config)), overrides)
+    run = data.setdefault("run", {})
+    for key, value in (("allocator", allocator), ("robots", robots), ("seed", seed), ("max_steps", steps)):
+        if value is not None:
+            run[key] = value
+    try:
+        return experiment_from_mapping(data)
+    except ConfigError as error:
+        raise UserError(f"config: {error}") from None

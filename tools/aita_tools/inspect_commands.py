@@ -10,10 +10,11 @@ import argparse
 import os
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any
 
-from aita_tools import dds
+from aita_allocators.ros import dds
 from aita_tools.errors import UserError
 
 
@@ -50,7 +51,7 @@ class _Graph:
         while time.monotonic() < end:
             rclpy.spin_once(self.node, timeout_sec=0.1)
 
-    def __enter__(self) -> "_Graph":
+    def __enter__(self) -> _Graph:
         return self
 
     def __exit__(self, *exc: object) -> None:

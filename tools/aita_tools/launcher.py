@@ -20,7 +20,8 @@ from typing import Any
 
 import yaml
 
-from aita_tools import dds
+from aita_allocators.ros import dds
+from aita_sim.ros import control
 from aita_tools.errors import UserError
 from aita_tools.memory import MemorySampler
 from aita_tools.processes import spawn_python, stop
@@ -200,34 +201,33 @@ def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
             silent_since = time.monotonic()
             if raw is None:
                 break
-            line = raw.decode(errors="replace").strip()
-            if line.startswith("world: graph complete"):
+            event = control.parse_event(raw.decode(errors="replace").strip())
+            if isinstance(event, control.GraphComplete):
                 stepping = True
-            elif line.startswith("world: step "):
-                step = int(line.split()[2])
-                reached[0] = step
-                bar.update(step - bar.n)
-                bar.set_postfix(processed=int(line.split()[4]), refresh=False)
-            elif line.startswith("world: robots failed"):
+            elif isinstance(event, control.Progress):
+                reached[0] = event.step
+                bar.update(event.step - bar.n)
+                bar.set_postfix(processed=event.processed, refresh=False)
+            elif isinstance(event, control.RobotsFailed):
                 # faults.fail_at: the robots break down for real, their processes killed.
-                for robot in line.split(":", 2)[2].split():
+                for robot in event.robots:
                     process = nodes.processes.get(f"robot_{robot}")
                     if process is not None and process.poll() is None:
                         process.kill()
-            elif line.startswith("world: nest down"):
+            elif isinstance(event, control.NestTransition) and event.event == "down":
                 # faults.nest_down_at: the nest process dies for real; the world waits for this.
                 nest = nodes.processes["nest"]
                 nest.kill()
                 nest.wait()
                 nest_down = True
-                nodes.tell_world("nest killed")
-            elif line.startswith("world: nest up"):
+                nodes.tell_world(control.NEST_KILLED)
+            elif isinstance(event, control.NestTransition):
                 nodes.launch("nest", NEST_MODULE)
                 nest_down = False
-                nodes.tell_world("nest respawned")
-            elif line.startswith("world: finished"):
-                wall = float(line.rsplit("wall ", 1)[1].split()[0])
-                bar.update(exp.run.max_steps - bar.n if "processed" not in line else 0)
+                nodes.tell_world(control.NEST_RESPAWNED)
+            elif isinstance(event, control.Finished):
+                wall = event.wall_s
+                bar.update(exp.run.max_steps - bar.n if event.step >= exp.run.max_steps else 0)
         code = world.wait()
         if code != 0 or wall is None:
             raise _fail(nodes, f"the world node stopped with exit code {code}")
@@ -243,30 +243,3 @@ def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
         clean_shm(before)
         del containment
     return wall if wall is not None else time.perf_counter() - started
-
-
-def bench_ros(args: Any) -> list[dict[str, Any]]:
-    """``aita bench --engine ros``: steps per second of the node set for 10, 40, 100 robots."""
-    import json
-    import tempfile
-
-    from aita_sim import run_folder
-    from aita_tools.run_command import load_experiment
-
-    sizes = [int(v) for v in args.robots.split(",")] if args.robots else [10, 40, 100]
-    rows = []
-    for robots in sizes:
-        steps = args.steps or 300
-        exp = load_experiment("default.yaml", ["run.target_processed=null"], allocator=args.allocator or "daita",
-                              robots=robots, steps=steps)
-        with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp:
-            out = Path(tmp) / "run"
-            run_folder.prepare(out, exp)
-            wall = run_ros(exp, out, progress=False)
-        row = {"engine": "ros", "robots": robots, "allocator": exp.run.allocator, "steps": steps,
-               "steps_per_s": round(steps / wall, 1), "robot_steps_per_s": round(steps * robots / wall, 1)}
-        rows.append(row)
-        print(json.dumps(row) if args.json else
-              f"    ros {robots:>6} {row['allocator']:>9} {row['steps_per_s']:>10.1f} steps/s "
-              f"{row['robot_steps_per_s']:>12.0f} robot-steps/s", flush=True)
-    return rows

@@ -10,8 +10,8 @@ import csv
 import subprocess
 import threading
 import time
+from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Callable, Mapping
 
 FIELDS = ("wall_s", "step", "process", "rss_mib")
 
@@ -40,7 +40,7 @@ class MemorySampler:
         self._stopped = threading.Event()
         self._thread = threading.Thread(target=self._loop, name="memory-sampler", daemon=True)
 
-    def start(self) -> "MemorySampler":
+    def start(self) -> MemorySampler:
         """Begin sampling (one sample immediately)."""
         self._thread.start()
         return self

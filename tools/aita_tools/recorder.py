@@ -8,7 +8,6 @@ step and that step's demand/supply and snapshot are in.
 from __future__ import annotations
 
 import collections
-
 import struct
 import sys
 from pathlib import Path
@@ -16,10 +15,12 @@ from typing import Any
 
 from rclpy.node import Node
 
+from aita_allocators import graph
 from aita_allocators.algorithms import uses_nest
-from aita_allocators.ros import graph, qos
-from aita_allocators.ros.runtime import load_experiment_file, message_class, node_main
+from aita_allocators.ros import qos
+from aita_allocators.ros.runtime import message_class, node_main
 from aita_allocators.ros.validate import Rejections, status_problem
+from aita_sim.config import load_experiment_file
 from aita_sim.recording.bag import BagWriter
 
 _STEP = struct.Struct("<I")  # `step` is the first field of every aita_msgs message recorded

@@ -88,7 +88,8 @@ def pivots(rows: list[dict[str, Any]]) -> str:
                     # Runs without a target never "complete"; that is not a failure.
                     cells.append("-" if "target_processed=None" in setting else "never")
                 else:
-                    cells.append(fmt.format(np.mean(done)) + ("" if len(done) == len(values) else f" ({len(done)}/{len(values)})"))
+                    share = "" if len(done) == len(values) else f" ({len(done)}/{len(values)})"
+                    cells.append(fmt.format(np.mean(done)) + share)
             out.append(f"| {allocator} | " + " | ".join(cells) + " |")
         out.append("")
     return "\n".join(out)

@@ -8,26 +8,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-from aita_tools import config_files
+from aita_tools.config_files import load_experiment
 from aita_tools.errors import UserError
-from aita_tools.paths import config_path
-
-
-def load_experiment(config: str, overrides: list[str], allocator: str | None = None, robots: int | None = None,
-                    seed: int | None = None, steps: int | None = None) -> Any:
-    """Read, override and validate a config; errors name the key."""
-    from aita_allocators.core.typed_config import ConfigError
-    from aita_sim.config import experiment_from_mapping
-
-    data = config_files.apply_overrides(config_files.load(config_path(config)), overrides)
-    run = data.setdefault("run", {})
-    for key, value in (("allocator", allocator), ("robots", robots), ("seed", seed), ("max_steps", steps)):
-        if value is not None:
-            run[key] = value
-    try:
-        return experiment_from_mapping(data)
-    except ConfigError as error:
-        raise UserError(f"config: {error}") from None
 
 
 def default_out(exp: Any, engine: str) -> Path:

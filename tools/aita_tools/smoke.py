@@ -10,7 +10,7 @@ import argparse
 import sys
 import time
 
-from aita_tools import dds
+from aita_allocators.ros import dds
 from aita_tools.processes import spawn_python, stop
 
 STATUS_TOPIC = "/smoke/status"

@@ -37,7 +37,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a config value")
     parser.add_argument("--workers", type=int, default=2, help="local cluster: worker processes")
     parser.add_argument("--scheduler", help="address of an existing Dask scheduler, e.g. tcp://10.0.0.5:8786")
-    parser.add_argument("--only", help="run only points whose name contains this text (or any of several, comma separated)")
+    parser.add_argument("--only", help="run only points whose name contains this text "
+                                       "(or any of several, comma separated)")
     parser.add_argument("--dry-run", action="store_true", help="list the points and exit")
     parser.add_argument("--report", action="store_true", help="write the figures and report.md at the end")
 

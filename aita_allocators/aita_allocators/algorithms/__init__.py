@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import importlib
 import pkgutil
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 from aita_allocators.core.interface import Allocator, Context
 from aita_allocators.core.typed_config import ConfigError, build

@@ -59,17 +59,17 @@ class AitaState:
     potential: np.ndarray  # int16 [B, T]
 
     @classmethod
-    def initial(cls, robots: int, tasks: int) -> "AitaState":
+    def initial(cls, robots: int, tasks: int) -> AitaState:
         """Everyone RESTING, no task, all potentials 0 (the paper's start)."""
         return cls(state=np.full(robots, State.RESTING, np.int8),
                    task=np.full(robots, NO_TASK, np.int8),
                    potential=np.zeros((robots, tasks), np.int16))
 
-    def copy(self) -> "AitaState":
+    def copy(self) -> AitaState:
         """A deep copy (rounds return new arrays, but callers may keep old states)."""
         return AitaState(self.state.copy(), self.task.copy(), self.potential.copy())
 
-    def take(self, index: np.ndarray) -> "AitaState":
+    def take(self, index: np.ndarray) -> AitaState:
         """The sub-batch of robots at ``index``."""
         return AitaState(self.state[index], self.task[index], self.potential[index])
 

@@ -34,7 +34,7 @@ class Packets:
     data: np.ndarray  # float64 [P, K], allocator-specific (PSI: age x)
 
     @classmethod
-    def empty(cls, roster: int, data_width: int = 0) -> "Packets":
+    def empty(cls, roster: int, data_width: int = 0) -> Packets:
         """No packets at all."""
         return cls(sender=np.zeros(0, np.int64), task=np.zeros((0, roster), np.int8),
                    state=np.zeros((0, roster), np.int8), work=np.zeros((0, roster, N_TASKS), np.uint32),
@@ -52,7 +52,7 @@ class Inbox:
     packets: Packets
 
     @classmethod
-    def nothing(cls, robots: int, roster: int, data_width: int = 0) -> "Inbox":
+    def nothing(cls, robots: int, roster: int, data_width: int = 0) -> Inbox:
         """An inbox where nothing arrived."""
         return cls(packet=np.full(robots, -1, np.int64), packets=Packets.empty(roster, data_width))
 
@@ -67,7 +67,7 @@ class NestReply:
     potential: np.ndarray  # int16 [B, 3]
 
     @classmethod
-    def nothing(cls, robots: int) -> "NestReply":
+    def nothing(cls, robots: int) -> NestReply:
         """No reply arrived for anyone."""
         return cls(delivered=np.zeros(robots, bool), task=np.zeros(robots, np.int8),
                    state=np.zeros(robots, np.int8), potential=np.zeros((robots, N_TASKS), np.int16))
@@ -120,7 +120,7 @@ class Allocator(ABC, Generic[S]):
     #: (served by the nest node, or the in-process engine); None for the others.
     centre: ClassVar[str | None] = None
 
-    def __init__(self, params: object, context: "Context") -> None:
+    def __init__(self, params: object, context: Context) -> None:
         self.params = params
         self.context = context
         self.rng = context.rng

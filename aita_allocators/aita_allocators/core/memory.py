@@ -31,7 +31,7 @@ class Memory:
     heard: np.ndarray  # int64 [B, N], -1 = never heard of
 
     @classmethod
-    def initial(cls, robot_ids: np.ndarray, roster: int) -> "Memory":
+    def initial(cls, robot_ids: np.ndarray, roster: int) -> Memory:
         """Knowing nobody yet."""
         batch = robot_ids.shape[0]
         return cls(robot_ids=np.asarray(robot_ids, np.int64),
@@ -40,7 +40,7 @@ class Memory:
                    work=np.zeros((batch, roster, N_TASKS), np.uint32),
                    heard=np.full((batch, roster), -1, np.int64))
 
-    def copy(self) -> "Memory":
+    def copy(self) -> Memory:
         """A deep copy."""
         return Memory(self.robot_ids.copy(), self.task.copy(), self.state.copy(), self.work.copy(),
                       self.heard.copy())

@@ -7,10 +7,11 @@ two engines' data identical: what a robot broadcasts in-process is exactly what 
 from __future__ import annotations
 
 import array
+from typing import Any
 
 import numpy as np
 
-from aita_allocators.algorithms.information_centre import Replies, Reports
+from aita_allocators.algorithms.information_centre import Reports
 from aita_allocators.core.interface import Decision, Inbox, NestReply, Observation, Packets
 from aita_msgs.msg import Assignment, RadioPacket, RobotSensing, RobotStatus
 from aita_msgs.srv import Report
@@ -110,11 +111,12 @@ def reports_from_request(request: Report.Request) -> Reports:
                    work=np.asarray(request.work_done, np.uint32)[None, :], carrying=np.array([bool(request.carrying)]))
 
 
-def fill_response(response: Report.Response, replies: Replies) -> Report.Response:
-    """The service response from the centre's reply."""
+def fill_response(response: Report.Response, reply: Any, row: int = 0) -> Report.Response:
+    """The service response from row ``row`` of the nest's answer (any object with ``task``,
+    ``state``, ``potential`` and ``demand`` rows: the centre's replies, or an exchange)."""
     response.delivered = True
-    response.task = int(replies.task[0])
-    response.state = int(replies.state[0])
-    response.potentials = np.asarray(replies.potential[0], np.uint8)
-    response.demand = np.asarray(replies.demand[0], np.float64)
+    response.task = int(reply.task[row])
+    response.state = int(reply.state[row])
+    response.potentials = np.asarray(reply.potential[row], np.uint8)
+    response.demand = np.asarray(reply.demand[row], np.float64)
     return response

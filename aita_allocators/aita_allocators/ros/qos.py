@@ -1,4 +1,4 @@
-"""QoS profiles of the node graph; which topic uses which is tabled in :mod:`.graph`."""
+"""QoS profiles of the node graph; which topic uses which is tabled in :mod:`aita_allocators.graph`."""
 from __future__ import annotations
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy

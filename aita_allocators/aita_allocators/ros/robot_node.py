@@ -12,17 +12,21 @@ RUN/config.yaml --robots 0-19``.
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
 from rclpy.node import Node
 
+from aita_allocators import graph
 from aita_allocators.algorithms import create, uses_nest
 from aita_allocators.core.interface import Context
 from aita_allocators.core.random import CounterRandom
-from aita_allocators.ros import convert, graph, qos
-from aita_allocators.ros.runtime import load_experiment_file, node_main
+from aita_allocators.ros import convert, qos
+from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.validate import Rejections, inbox_problem, sensing_problem
+from aita_allocators.run_config import run_config_from_mapping
 from aita_msgs.msg import Assignment, RadioPacket, RobotSensing, RobotStatus
 from aita_msgs.srv import Report
 
@@ -35,7 +39,7 @@ class RobotNode(Node):
         self.declare_parameter("robot_id", robot)
         self.declare_parameter("config_file", config_file)
         self.robot = int(self.get_parameter("robot_id").value)
-        exp = load_experiment_file(str(self.get_parameter("config_file").value))
+        exp = run_config_from_mapping(yaml.safe_load(Path(str(self.get_parameter("config_file").value)).read_text()))
         self.exp = exp
         self.roster = exp.run.robots
         self.status_every = exp.record.status_every

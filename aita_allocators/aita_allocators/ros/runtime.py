@@ -1,23 +1,14 @@
-"""Process plumbing shared by every node executable: DDS containment, the experiment from
-the run's config file, an EventsExecutor, and a clean exit on SIGINT/SIGTERM."""
+"""Process plumbing shared by every node executable: DDS containment, an EventsExecutor, a
+clean exit on SIGINT/SIGTERM, and the command line (``--config RUN/config.yaml``)."""
 from __future__ import annotations
 
 import argparse
 import importlib
 import sys
-from pathlib import Path
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
-from aita_tools import dds
-
-
-def load_experiment_file(path: str | Path) -> Any:
-    """The validated experiment of a run folder's resolved config file."""
-    import yaml
-
-    from aita_sim.config import experiment_from_mapping
-
-    return experiment_from_mapping(yaml.safe_load(Path(path).read_text()))
+from aita_allocators.ros import dds
 
 
 def spin_nodes(make_nodes: Callable[[], Sequence[Any]], args: Sequence[str] | None = None) -> int:

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 from rosbags.highlevel import AnyReader
 
-from aita_allocators.ros import graph as topics
+from aita_allocators import graph as topics
 
 _STATUS = re.compile(r"^/robot_(\d+)/status$")
 

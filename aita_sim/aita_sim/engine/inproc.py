@@ -10,19 +10,21 @@ and the nest answers this step's reports for k+1 -> the world executes the decis
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
 from aita_allocators.algorithms import create, create_centre, uses_nest
 from aita_allocators.algorithms.information_centre import Reports
-from aita_allocators.core.demand import demand_from_work
 from aita_allocators.core.interface import Context, Inbox, NestReply, Observation
-from aita_allocators.core.random import CounterRandom, Stream
+from aita_allocators.core.random import CounterRandom
 from aita_sim.config import Experiment
+from aita_sim.nest import exchange
 from aita_sim.radio import Medium, RadioCounts
+from aita_sim.schedule import NestEvent, Schedule
 from aita_sim.world.arena import DUMP
 from aita_sim.world.model import World
 
@@ -43,6 +45,7 @@ class Simulation:
 
     def __init__(self, exp: Experiment) -> None:
         self.exp = exp
+        self.schedule = Schedule(exp)
         n = exp.run.robots
         self.rng = CounterRandom(exp.run.seed)
         self.world = World(exp.world, n, self.rng)
@@ -58,7 +61,7 @@ class Simulation:
 
     def true_demand(self) -> np.ndarray:
         """The world's demand now."""
-        return demand_from_work(self.exp.demand, self.world.state.step, self.world.total_work())
+        return self.schedule.true_demand(self.world.state.step, self.world.total_work())
 
     def step(self, recorder: Any = None) -> RadioCounts:
         """One step of the whole system; returns the radio's counts."""
@@ -80,11 +83,10 @@ class Simulation:
             counts.add(delivery.counts)
         if recorder is not None:
             recorder.statuses(k, world, packets, decision, live)
-        faults = self.exp.world.faults
-        if self.centre is not None and k == faults.nest_up_at:
+        if self.centre is not None and self.schedule.nest_event(k) is NestEvent.UP:
             # The respawned nest process starts with an empty table.
             self.centre = create_centre(self.exp.run.allocator, self.exp.allocator_params, self.context)
-        if self.centre is not None and faults.nest_reachable(k):
+        if self.centre is not None and self.schedule.nest_reachable(k):
             counts.add(self._reports(k, decision, live, obs))
             if recorder is not None:
                 view = self.centre.view(k)
@@ -100,28 +102,20 @@ class Simulation:
     def _reports(self, k: int, decision: Any, live: np.ndarray, obs: Observation) -> RadioCounts:
         assert self.centre is not None
         reporters = np.flatnonzero(decision.report & live)
-        reached = reporters[self.medium.leg(k, reporters, Stream.REPORT_LOSS)]
+        legs = exchange(self.centre, self.medium, Reports(
+            step=k, robot_ids=reporters, task=decision.task[reporters], state=decision.state[reporters],
+            potential=decision.potential[reporters], work=obs.work_done[reporters], carrying=obs.carrying[reporters]))
         self.reply = NestReply.nothing(self.ids.shape[0])
-        answered = np.zeros(0, np.int64)
-        if reached.size:
-            replies = self.centre.handle(Reports(step=k, robot_ids=reached, task=decision.task[reached],
-                                                 state=decision.state[reached],
-                                                 potential=decision.potential[reached],
-                                                 work=obs.work_done[reached], carrying=obs.carrying[reached]))
-            back = self.medium.leg(k, reached, Stream.REPLY_LOSS)
-            answered = reached[back]
-            self.reply.delivered[answered] = True
-            self.reply.task[answered] = replies.task[back]
-            self.reply.state[answered] = replies.state[back]
-            self.reply.potential[answered] = replies.potential[back]
-        sent = reporters.size + reached.size
-        delivered = reached.size + answered.size
-        return RadioCounts(sent=sent, lost=sent - delivered, delivered=delivered)
+        answered = reporters[legs.answered]
+        self.reply.delivered[answered] = True
+        self.reply.task[answered] = legs.task[legs.answered]
+        self.reply.state[answered] = legs.state[legs.answered]
+        self.reply.potential[answered] = legs.potential[legs.answered]
+        return legs.counts
 
     def done(self) -> bool:
         """The experiment's end condition."""
-        target = self.exp.run.target_processed
-        return (target is not None and self.world.processed() >= target) or self.world.state.step >= self.exp.run.max_steps
+        return self.schedule.done(self.world.state.step, self.world.processed())
 
 
 def run(exp: Experiment, bag: Path | None, progress: bool = True, on_step: StepHook | None = None) -> RunResult:

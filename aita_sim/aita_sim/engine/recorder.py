@@ -6,12 +6,12 @@ from pathlib import Path
 import numpy as np
 from rclpy.serialization import serialize_message
 
+from aita_allocators import graph as topics
 from aita_allocators.algorithms import uses_nest
 from aita_allocators.core.interface import Decision, Packets
+from aita_allocators.ros import convert
 from aita_sim.config import Experiment
 from aita_sim.radio import RadioCounts
-from aita_allocators.ros import convert
-from aita_allocators.ros import graph as topics
 from aita_sim.recording import messages
 from aita_sim.recording.bag import BagWriter
 from aita_sim.world.model import World
@@ -27,7 +27,7 @@ class StepRecorder:
         self.caita = uses_nest(exp.run.allocator)
         self.bag = BagWriter(path, topics.recorded_topics(exp.run.robots, self.caita))
 
-    def __enter__(self) -> "StepRecorder":
+    def __enter__(self) -> StepRecorder:
         self.bag.__enter__()
         return self
 

@@ -6,11 +6,11 @@ each topic is its .msg text with dependencies, as rosbag2 stores it.
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Mapping
 
 from rosbags.rosbag2 import StoragePlugin, Writer
-from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
 
 MSG_NAMES = ("Assignment", "RobotStatus", "RobotSensing", "RadioPacket", "RadioStats", "DemandSupply", "WorldSnapshot",
@@ -48,7 +48,7 @@ class BagWriter:
         self._connections: dict[str, object] = {}
         self.count = 0
 
-    def __enter__(self) -> "BagWriter":
+    def __enter__(self) -> BagWriter:
         self._writer.open()
         for topic, msgtype in self._topics.items():
             self._connections[topic] = self._writer.add_connection(topic, msgtype, typestore=self._store)

@@ -15,11 +15,13 @@ from typing import Any
 import numpy as np
 from rclpy.node import Node
 
+from aita_allocators import graph
 from aita_allocators.core.random import CounterRandom
-from aita_allocators.ros import graph, qos
-from aita_allocators.ros.runtime import load_experiment_file, node_main
+from aita_allocators.ros import qos
+from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.validate import Rejections, status_problem
 from aita_msgs.msg import RadioPacket, RadioStats, RobotStatus, WorldStep
+from aita_sim.config import load_experiment_file
 from aita_sim.radio import Medium
 from aita_sim.recording import messages
 

@@ -8,10 +8,12 @@ gets its sensing, and is readmitted when it answers a step in time), execute the
 with k+1. At the end
 condition it publishes the final demand/supply and snapshot, then /world/finished, and exits.
 
-A scheduled nest outage (faults.nest_down_at / nest_up_at) is executed by the launcher: the
-world prints ``world: nest down at step k`` and waits for the launcher's line on stdin (the
-nest process is dead) before step k; at ``nest up`` it waits for the line (respawned) and
-then for the new nest's /nest/ready, so the outage covers exactly the scheduled steps.
+The run's timeline (end condition, faults, nest outage) is :class:`aita_sim.schedule.Schedule`,
+the same object the in-process engine steps by. A scheduled nest outage is executed by the
+launcher: the world announces the transition (:mod:`aita_sim.ros.control`) and holds step k
+until the launcher acknowledges on stdin (the nest process is dead); at ``up`` it waits for
+the acknowledgement (respawned) and then for the new nest's /nest/ready, so the outage
+covers exactly the scheduled steps. The viewers' topics are built in :mod:`aita_sim.ros.viewers`.
 """
 from __future__ import annotations
 
@@ -23,24 +25,26 @@ import time
 from typing import Any
 
 import numpy as np
-from geometry_msgs.msg import Pose, PoseArray
+from geometry_msgs.msg import PoseArray
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import UInt32
-from visualization_msgs.msg import Marker, MarkerArray
+from visualization_msgs.msg import MarkerArray
 
+from aita_allocators import graph
 from aita_allocators.algorithms import available, uses_nest
-from aita_allocators.core.demand import demand_from_work
 from aita_allocators.core.random import CounterRandom
-from aita_allocators.ros import graph, qos
-from aita_allocators.ros.runtime import load_experiment_file, node_main
+from aita_allocators.ros import qos
+from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.validate import Rejections, assignment_problem
 from aita_msgs.msg import Assignment, DemandSupply, RobotSensing, WorldSnapshot, WorldStep
+from aita_sim.config import load_experiment_file
 from aita_sim.recording import messages
+from aita_sim.ros import control
+from aita_sim.ros.viewers import poses_and_markers
+from aita_sim.schedule import NestEvent, Schedule
 from aita_sim.world.model import World
-
-_COLOURS = {-1: (0.0, 0.0, 0.0), 0: (0.84, 0.15, 0.16), 1: (0.17, 0.63, 0.17), 2: (0.12, 0.47, 0.71)}
 
 
 class WorldNode(Node):
@@ -51,6 +55,7 @@ class WorldNode(Node):
         self.declare_parameter("config_file", config_file)
         exp = load_experiment_file(str(self.get_parameter("config_file").value))
         self.exp = exp
+        self.schedule = Schedule(exp)
         self.viewer_every = exp.ros.viewer_every
         self.n = exp.run.robots
         self.dt = exp.run.dt
@@ -71,11 +76,6 @@ class WorldNode(Node):
         self.answers: dict[int, Assignment] = {}
         self.rejected = Rejections(self.get_logger())
         self.responsive = np.ones(self.n, bool)
-        # Robots the fault schedule breaks down: dead for good, never sensed or readmitted.
-        self.doomed = np.zeros(self.n, bool)
-        self.fail_at = exp.world.faults.fail_at
-        if self.fail_at is not None:
-            self.doomed[list(exp.world.faults.fail_robots)] = True
         self.last = {"task": self.world.state.task.copy(), "state": self.world.state.state.copy(),
                      "go_home": np.zeros(self.n, bool)}
         self.waiting_since = 0.0
@@ -85,7 +85,7 @@ class WorldNode(Node):
         self.faults = exp.world.faults
         self.nest_pid: int | None = None
         self.old_nest_pid: int | None = None
-        self.holding: str | None = None
+        self.holding: str | None = None  # "down" | "up" | "respawned" while a transition runs
         self.control: queue.Queue[str] = queue.Queue()
         if self.caita or self.faults.nest_down_at is not None:
             self.create_subscription(UInt32, graph.NEST_READY, self._on_nest_ready, qos.LATCHED)
@@ -138,7 +138,7 @@ class WorldNode(Node):
             if self._graph_ready():
                 self.started = True
                 self.wall_started = time.perf_counter()
-                print(f"world: graph complete, {self.n} robots, stepping", flush=True)
+                self._tell(control.GraphComplete(robot_count=self.n))
                 self._publish_step()
             return
         waited = time.perf_counter() - self.waiting_since
@@ -152,7 +152,7 @@ class WorldNode(Node):
             if silent:
                 ids = " ".join(str(int(i)) for i in silent)
                 self.get_logger().warn(f"step {self.world.state.step}: robots {ids} unresponsive, going on")
-                print(f"world: robots unresponsive at step {self.world.state.step}: {ids}", flush=True)
+                self._tell(control.RobotsUnresponsive(step=self.world.state.step, robots=tuple(int(i) for i in silent)))
                 self.responsive[silent] = False
                 self.world.state.failed[silent] = True
             self._advance()
@@ -162,17 +162,17 @@ class WorldNode(Node):
     def _publish_step(self) -> None:
         w, s = self.world, self.world.state
         k = s.step
-        if self.holding is None and k in (self.faults.nest_down_at, self.faults.nest_up_at) \
-                and self._transition_done != k:
+        event = self.schedule.nest_event(k)
+        if self.holding is None and event is not None and self._transition_done != k:
             self._transition_done = k
-            self.holding = "down" if k == self.faults.nest_down_at else "up"
+            self.holding = "down" if event is NestEvent.DOWN else "up"
             self.old_nest_pid = self.nest_pid
-            print(f"world: nest {self.holding} at step {k}", flush=True)
+            self._tell(control.NestTransition(event=event.value, step=k))
             return
         live = w.live
         self.clock_pub.publish(messages.clock(k, self.dt))
         self.step_pub.publish(messages.world_step(s, live, self.dt))
-        demand = demand_from_work(self.exp.demand, k, w.total_work())
+        demand = self.schedule.true_demand(k, w.total_work())
         self.demand_pub.publish(messages.demand_supply(k, self.dt, demand, w.supply(), w.processed()))
         if k % self.exp.record.snapshot_every == 0:
             self.snapshot_pub.publish(messages.snapshot(s, self.dt))
@@ -183,12 +183,12 @@ class WorldNode(Node):
         self.waiting_since = time.perf_counter()
         self.resent = 0
         if k % 100 == 0:
-            print(f"world: step {k} processed {w.processed()}", flush=True)
+            self._tell(control.Progress(step=k, processed=w.processed()))
 
     def _send_sensing(self, robots: Any) -> None:
         w, s = self.world, self.world.state
         live, areas = w.live, w.areas()
-        reachable = self.faults.nest_reachable(s.step)
+        reachable = self.schedule.nest_reachable(s.step)
         for i in robots:
             msg = RobotSensing(step=s.step, robot_id=int(i), carrying=bool(s.carrying[i] >= 0), area=int(areas[i]),
                                active=bool(live[i]))
@@ -218,8 +218,13 @@ class WorldNode(Node):
             self._advance()
 
     def _broken_down(self) -> np.ndarray:
-        """Robots the fault schedule has broken down by now."""
-        return self.doomed & (self.fail_at is not None and self.world.state.step >= self.fail_at)
+        """Robots the fault schedule has broken down by now (dead for good, never readmitted)."""
+        return self.schedule.broken_down(self.world.state.step)
+
+    @staticmethod
+    def _tell(event: control.Event) -> None:
+        """One event line for the launcher."""
+        print(control.format_event(event), flush=True)
 
     def _expected(self) -> np.ndarray:
         """Robots whose answer the step waits for: responsive and not broken down."""
@@ -233,53 +238,31 @@ class WorldNode(Node):
         broken = np.flatnonzero(self.world.state.failed & ~failed_before)
         if broken.size:
             # The launcher kills these robots' processes on this line (faults.fail_at).
-            print(f"world: robots failed at step {self.world.state.step - 1}: "
-                  f"{' '.join(str(i) for i in broken)}", flush=True)
+            self._tell(control.RobotsFailed(step=self.world.state.step - 1, robots=tuple(int(i) for i in broken)))
         if self._done():
             self._finish()
         else:
             self._publish_step()
 
     def _done(self) -> bool:
-        target = self.exp.run.target_processed
-        return ((target is not None and self.world.processed() >= target)
-                or self.world.state.step >= self.exp.run.max_steps)
+        return self.schedule.done(self.world.state.step, self.world.processed())
 
     def _finish(self) -> None:
         w, s = self.world, self.world.state
         k = s.step
         self.finished = True
         self.clock_pub.publish(messages.clock(k, self.dt))
-        demand = demand_from_work(self.exp.demand, k, w.total_work())
+        demand = self.schedule.true_demand(k, w.total_work())
         self.demand_pub.publish(messages.demand_supply(k, self.dt, demand, w.supply(), w.processed()))
         self.snapshot_pub.publish(messages.snapshot(s, self.dt))
         self.finished_pub.publish(messages.world_step(s, w.live, self.dt))
         wall = time.perf_counter() - self.wall_started
-        print(f"world: finished at step {k}, processed {w.processed()}, {k / max(wall, 1e-9):.1f} steps/s, "
-              f"rejected {self.rejected.total}, wall {wall:.3f} s", flush=True)
+        self._tell(control.Finished(step=k, processed=w.processed(), rejected=self.rejected.total, wall_s=wall))
 
     # -------------------------------------------------------------------- viewers (RViz, Foxglove)
 
     def _publish_viewers(self) -> None:
-        s = self.world.state
-        poses = PoseArray()
-        poses.header.frame_id = "arena"
-        poses.header.stamp = messages.sim_time(s.step, self.dt)
-        markers = MarkerArray()
-        for i in range(self.n):
-            pose = Pose()
-            pose.position.x, pose.position.y = float(s.pos[i, 0]), float(s.pos[i, 1])
-            pose.orientation.z, pose.orientation.w = float(np.sin(s.heading[i] / 2)), float(np.cos(s.heading[i] / 2))
-            poses.poses.append(pose)
-            marker = Marker(id=i, type=Marker.CYLINDER, action=Marker.ADD, ns="robots")
-            marker.header = poses.header
-            marker.pose = pose
-            marker.scale.x = marker.scale.y = 2 * self.exp.world.robot.radius
-            marker.scale.z = 0.05
-            working = s.state[i] >= 3 and s.task[i] >= 0
-            r, g, b = _COLOURS[int(s.task[i]) if working else -1]
-            marker.color.r, marker.color.g, marker.color.b, marker.color.a = r, g, b, 1.0
-            markers.markers.append(marker)
+        poses, markers = poses_and_markers(self.world.state, self.dt, self.exp.world.robot.radius)
         self.poses_pub.publish(poses)
         self.markers_pub.publish(markers)
 

@@ -47,7 +47,7 @@ class Arena:
     areas: np.ndarray  # [4, 4]; row 0 (forage) unused
 
     @classmethod
-    def from_params(cls, p: ArenaParams) -> "Arena":
+    def from_params(cls, p: ArenaParams) -> Arena:
         """Scale the configured geometry."""
         s = p.scale
         areas = np.zeros((4, 4))

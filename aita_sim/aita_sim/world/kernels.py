@@ -151,7 +151,8 @@ def choose_goals(k: int, seed_key: np.uint64, live: np.ndarray, carrying: np.nda
         stale = k - waypoint_step[i] >= timeout
         if live[i] and carries and stale:
             x, y = point_in(DROP_AREA[carried_stage[i]], uniform_at(seed_key, WORLD_STREAM, i, k, 0, SALT_REDRAW_DROP),
-                            uniform_at(seed_key, WORLD_STREAM, i, k, 1, SALT_REDRAW_DROP), 2 * radius, half_w, half_h, areas)
+                            uniform_at(seed_key, WORLD_STREAM, i, k, 1, SALT_REDRAW_DROP), 2 * radius, half_w, half_h,
+                            areas)
             waypoint[i, 0], waypoint[i, 1], waypoint_step[i] = x, y, k
         region = SEARCH_AREA[activity[i]] if activity[i] >= 0 else DUMP
         if go_home[i] and not carries:

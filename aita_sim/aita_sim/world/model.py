@@ -16,12 +16,11 @@ import numpy as np
 
 from aita_allocators.core.random import CounterRandom, Stream
 from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, TASK_NAMES, is_working
-from aita_sim.world.arena import DUMP, FORAGE, Arena
-from aita_sim.world.params import WorldParams
 from aita_sim.world import kernels
+from aita_sim.world.arena import DUMP, FORAGE, Arena
 from aita_sim.world.kernels import DUMPED, IN_TRANSIT, PROCESSED, RAW  # noqa: F401 (the stages live here too)
+from aita_sim.world.params import WorldParams
 from aita_sim.world.spatial import close_pairs
-
 
 
 @dataclass

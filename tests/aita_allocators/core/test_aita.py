@@ -21,7 +21,8 @@ def one(state: State, task: int = NO_TASK, rho=(0, 0, 0)) -> AitaState:
     return AitaState(np.array([state], np.int8), np.array([task], np.int8), np.array([rho], np.int16))
 
 
-def round_(s: AitaState, lack, params, join=NEVER, choice=np.array([0.0]), reserve=NEVER) -> AitaState:
+def round_(s: AitaState, lack, params, join=NEVER, choice=None, reserve=NEVER) -> AitaState:
+    choice = np.array([0.0]) if choice is None else choice
     return aita_round(s, np.asarray(lack), join, choice, reserve, params)
 
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from rclpy.serialization import serialize_message
 
-from aita_allocators.ros import graph
+from aita_allocators import graph
 from aita_msgs.msg import RadioStats, RobotStatus, WorldSnapshot
 from aita_sim.analysis.metrics import metrics_from_bag
 from aita_sim.analysis.summary import BagError, summary_from_bag

@@ -7,10 +7,9 @@ import json
 from pathlib import Path
 
 import pytest
-
-from aita_allocators.algorithms import available
 from rosbags.highlevel import AnyReader
 
+from aita_allocators.algorithms import available
 from aita_sim import run_folder
 from aita_sim.analysis.summary import summary_from_bag
 from aita_sim.engine import inproc

@@ -90,7 +90,8 @@ def test_inspection_commands_see_the_live_node_set(tmp_path: Path) -> None:
                 if "/world" in nodes and len(nodes) >= 10:
                     break
             time.sleep(0.5)
-        assert {"/world", "/radio", "/nest", "/recorder"} <= set(nodes) and {f"/robot_{i}" for i in range(6)} <= set(nodes)
+        assert {"/world", "/radio", "/nest", "/recorder"} <= set(nodes)
+        assert {f"/robot_{i}" for i in range(6)} <= set(nodes)
         topics = aita("topic", "list", "-t", "--run", str(out)).stdout
         assert "/world/step [aita_msgs/msg/WorldStep]" in topics and "/robot_5/inbox" in topics
         info = aita("topic", "info", "/robot_3/status", "--run", str(out)).stdout
@@ -111,7 +112,8 @@ def test_the_recorder_finalises_its_bag_on_sigterm(tmp_path: Path, experiment) -
     import rclpy
     import yaml
 
-    from aita_allocators.ros import graph, qos
+    from aita_allocators import graph
+    from aita_allocators.ros import qos
     from aita_sim.recording import messages
 
     config = tmp_path / "config.yaml"
@@ -229,9 +231,9 @@ def test_a_failed_start_leaves_nothing_behind(tmp_path: Path) -> None:
     import yaml
 
     from aita_sim import run_folder
+    from aita_tools.config_files import load_experiment
     from aita_tools.errors import UserError
     from aita_tools.launcher import run_ros
-    from aita_tools.run_command import load_experiment
 
     before = shm_files()
     exp = load_experiment("default.yaml", ["run.robots=4", "run.max_steps=50", "ros.startup_timeout_s=20"])
@@ -297,7 +299,8 @@ def test_a_stalled_robot_is_marked_unresponsive_and_readmitted_when_it_resumes(t
     out = tmp_path / "ros"
     launcher = subprocess.Popen([sys.executable, "-m", "aita_tools.cli", "run", "--engine", "ros", "--robots", "4",
                                  "--steps", "1500", "--set", "run.target_processed=null", "--set",
-                                 "ros.robots_per_process=1", "--set", "ros.memory_sample_s=0.1", "--set", "ros.step_timeout_s=1.0", "--set",
+                                 "ros.robots_per_process=1", "--set", "ros.memory_sample_s=0.1",
+                                 "--set", "ros.step_timeout_s=1.0", "--set",
                                  "ros.resend_s=0.2", "--set", "ros.report_timeout_s=0.5", "--quiet", "--no-figures",
                                  "--out", str(out)],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -335,7 +338,8 @@ def test_a_bag_cut_by_sigkill_is_recovered(tmp_path: Path, experiment) -> None:
     import yaml
     from rosbags.highlevel import AnyReader
 
-    from aita_allocators.ros import graph, qos
+    from aita_allocators import graph
+    from aita_allocators.ros import qos
     from aita_msgs.msg import WorldSnapshot
 
     config = tmp_path / "config.yaml"

@@ -24,7 +24,7 @@ AREA_COLOURS = {"dump": "#9ecae1", "transit": "#f4a6c6", "waste": "#fdae6b"}
 def _snapshots(bag: Path) -> list[Any]:
     from rosbags.highlevel import AnyReader
 
-    from aita_allocators.ros import graph as topics
+    from aita_allocators import graph as topics
 
     out = []
     with AnyReader([Path(bag)]) as reader:

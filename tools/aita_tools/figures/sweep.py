@@ -64,7 +64,8 @@ def _save(fig: Any, path: Path) -> Path:
     return path
 
 
-def _mean_curve(runs: list[dict[str, Any]], field: str, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _mean_curve(runs: list[dict[str, Any]], field: str,
+                dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     longest = max(runs, key=lambda r: len(r["series"]["step"]))
     steps = longest["series"]["step"]
     stack = np.full((len(runs), steps.size), np.nan)

@@ -10,9 +10,10 @@ from __future__ import annotations
 import fcntl
 import os
 import tempfile
+from collections.abc import MutableMapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import MutableMapping, TextIO
+from typing import TextIO
 
 PROFILE_FILE = Path(__file__).with_name("fastdds_localhost.xml")
 MULTI_HOST_VARIABLE = "AITA_MULTI_HOST"

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from aita_tools import dds
+from aita_allocators.ros import dds
 
 
 def test_contain_sets_localhost_discovery_and_the_profile() -> None:

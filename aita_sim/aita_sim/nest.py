@@ -1,0 +1,57 @@
+"""The nest as the radio sees it: CAITA's two legs, one implementation for both engines.
+
+A report travels to the nest (lost with the radio's noise, keyed by robot and step); the
+information centre answers every report that arrived; the reply travels back (lost the same
+way). The in-process engine passes a step's reports as one batch, the ROS nest node one
+report per service call: the centre judges every report of a step against the table of the
+step before, and the draws are keyed by robot, so both give the same answers and counts.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from aita_allocators.algorithms.information_centre import Replies, Reports
+from aita_allocators.core.random import Stream
+from aita_allocators.core.vocabulary import N_TASKS
+from aita_sim.radio import Medium, RadioCounts
+
+
+@dataclass
+class Exchange:
+    """The outcome of one step's reports, row for row with the reports."""
+
+    reached: np.ndarray  # bool [R]: the report reached the nest
+    answered: np.ndarray  # bool [R]: the reply reached the robot
+    task: np.ndarray  # int8 [R], the reply (meaningful where answered)
+    state: np.ndarray  # int8 [R]
+    potential: np.ndarray  # int16 [R, 3]
+    demand: np.ndarray  # float64 [R, 3], the nest's view of the demand
+    counts: RadioCounts
+
+
+def exchange(centre: object, medium: Medium, reports: Reports) -> Exchange:
+    """Carry ``reports`` (one step's) to the nest's information centre and its replies back."""
+    ids = np.asarray(reports.robot_ids, np.int64)
+    rows = ids.shape[0]
+    reached = medium.leg(reports.step, ids, Stream.REPORT_LOSS)
+    answered = np.zeros(rows, bool)
+    task, state = np.zeros(rows, np.int8), np.zeros(rows, np.int8)
+    potential = np.zeros((rows, N_TASKS), np.int16)
+    demand = np.zeros((rows, N_TASKS))
+    hit = np.flatnonzero(reached)
+    if hit.size:
+        replies: Replies = centre.handle(Reports(step=reports.step, robot_ids=ids[hit], task=reports.task[hit],  # type: ignore[attr-defined]
+                                                 state=reports.state[hit], potential=reports.potential[hit],
+                                                 work=reports.work[hit], carrying=reports.carrying[hit]))
+        back = medium.leg(reports.step, ids[hit], Stream.REPLY_LOSS)
+        answered[hit[back]] = True
+        task[hit] = replies.task
+        state[hit] = replies.state
+        potential[hit] = replies.potential
+        demand[hit] = replies.demand
+    sent = rows + hit.size
+    delivered = hit.size + int(answered.sum())
+    return Exchange(reached=reached, answered=answered, task=task, state=state, potential=potential, demand=demand,
+                    counts=RadioCounts(sent=sent, lost=sent - delivered, delivered=delivered))
