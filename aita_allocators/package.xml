@@ -7,11 +7,11 @@
   <maintainer email="maintainers@aita.invalid">AITA maintainers</maintainer>
   <license>MIT</license>
 
-  <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-numba</exec_depend>
-  <exec_depend>aita_msgs</exec_depend>
-  <exec_depend>aita_tools</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>aita_msgs</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -7,11 +7,11 @@
   <maintainer email="maintainers@aita.invalid">AITA maintainers</maintainer>
   <license>MIT</license>
 
-  <exec_depend>aita_allocators</exec_depend>
-  <exec_depend>aita_msgs</exec_depend>
-  <exec_depend>aita_tools</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>aita_allocators</exec_depend>
+  <exec_depend>aita_msgs</exec_depend>
+  <exec_depend>aita_sim</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -7,9 +7,17 @@
   <maintainer email="maintainers@aita.invalid">AITA maintainers</maintainer>
   <license>MIT</license>
 
+  <exec_depend>python3-dask</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-mcap</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-rosbags</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>aita_msgs</exec_depend>
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>aita_allocators</exec_depend>
+  <exec_depend>aita_msgs</exec_depend>
+  <exec_depend>aita_sim</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

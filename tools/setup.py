@@ -12,7 +12,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=["setuptools"],
+    install_requires=["setuptools", "dask", "matplotlib", "mcap", "numpy", "pyyaml", "rosbags", "tqdm"],
     zip_safe=True,
     maintainer="AITA maintainers",
     maintainer_email="maintainers@aita.invalid",

@@ -72,8 +72,8 @@ class NestNode(Node):
         problem = report_problem(request, self.exp.run.robots, self.latest_step)
         if problem is None and self.centre is None:
             problem = f"allocator {self.exp.run.allocator} has no nest side"
-        if problem is not None:
-            self.rejected.drop("report", problem)
+        if problem is not None or self.centre is None:
+            self.rejected.drop("report", problem or "no nest side")
             response.delivered = False
             return response
         self.latest_step = int(request.step)

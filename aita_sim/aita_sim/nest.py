@@ -9,6 +9,7 @@ step before, and the draws are keyed by robot, so both give the same answers and
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -31,7 +32,14 @@ class Exchange:
     counts: RadioCounts
 
 
-def exchange(centre: object, medium: Medium, reports: Reports) -> Exchange:
+class Centre(Protocol):
+    """The nest's logic of an allocator with a nest side (see ``Allocator.centre``)."""
+
+    def handle(self, reports: Reports) -> Replies:
+        """Answer a batch of reports of one step."""
+
+
+def exchange(centre: Centre, medium: Medium, reports: Reports) -> Exchange:
     """Carry ``reports`` (one step's) to the nest's information centre and its replies back."""
     ids = np.asarray(reports.robot_ids, np.int64)
     rows = ids.shape[0]
@@ -42,9 +50,9 @@ def exchange(centre: object, medium: Medium, reports: Reports) -> Exchange:
     demand = np.zeros((rows, N_TASKS))
     hit = np.flatnonzero(reached)
     if hit.size:
-        replies: Replies = centre.handle(Reports(step=reports.step, robot_ids=ids[hit], task=reports.task[hit],  # type: ignore[attr-defined]
-                                                 state=reports.state[hit], potential=reports.potential[hit],
-                                                 work=reports.work[hit], carrying=reports.carrying[hit]))
+        replies = centre.handle(Reports(step=reports.step, robot_ids=ids[hit], task=reports.task[hit],
+                                        state=reports.state[hit], potential=reports.potential[hit],
+                                        work=reports.work[hit], carrying=reports.carrying[hit]))
         back = medium.leg(reports.step, ids[hit], Stream.REPLY_LOSS)
         answered[hit[back]] = True
         task[hit] = replies.task

@@ -42,8 +42,8 @@ def _plot(args: argparse.Namespace) -> int:
     if len(args.target) > 1:
         from aita_tools.figures.compare import compare_runs
 
-        out = Path(args.out) if args.out else Path(args.target[0]).parent / "compare.png"
-        print(compare_runs([Path(t) for t in args.target], out))
+        figure = Path(args.out) if args.out else Path(args.target[0]).parent / "compare.png"
+        print(compare_runs([Path(t) for t in args.target], figure))
         return 0
     folder = Path(args.target[0])
     if (folder / "results.json").is_file():
@@ -51,7 +51,7 @@ def _plot(args: argparse.Namespace) -> int:
         from aita_tools.report_command import load_sweep
 
         rows, config = load_sweep(folder)
-        out = None
+        out: Path | None = None
         if args.only:
             # One experiment of a combined sweep: the runs whose configuration label matches.
             wanted = [w for w in args.only.split(",") if w]

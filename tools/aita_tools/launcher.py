@@ -23,8 +23,8 @@ import yaml
 from aita_allocators.ros import dds
 from aita_sim.ros import control
 from aita_tools.errors import UserError
-from aita_tools.memory import MemorySampler
 from aita_tools.processes import spawn_python, stop
+from aita_tools.resident_memory import ResidentMemorySampler
 
 NEST_MODULE = "aita_nest.nest_node"
 
@@ -168,7 +168,7 @@ def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
     wall = None
     lines: queue.Queue[bytes | None] = queue.Queue()
     reached = [0]  # the world's last reported step (a disabled tqdm bar does not count)
-    sampler = MemorySampler(nodes.processes, Path(out) / "logs" / "memory.csv", exp.ros.memory_sample_s,
+    sampler = ResidentMemorySampler(nodes.processes, Path(out) / "logs" / "memory.csv", exp.ros.memory_sample_s,
                             step=lambda: reached[0]).start()
 
     def pump() -> None:

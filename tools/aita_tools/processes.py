@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 _PR_SET_PDEATHSIG = 1
 
@@ -17,9 +18,9 @@ def _die_with_parent() -> None:
     libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
 
 
-def spawn_python(args: Sequence[str], env: Mapping[str, str] | None = None, **popen: object) -> subprocess.Popen[bytes]:
+def spawn_python(args: Sequence[str], env: Mapping[str, str] | None = None, **popen: Any) -> subprocess.Popen[bytes]:
     """Start ``python ARGS`` with this venv's interpreter as a child that dies with us."""
-    return subprocess.Popen(  # type: ignore[call-overload]
+    return subprocess.Popen(
         [sys.executable, *args],
         env=dict(os.environ if env is None else env),
         preexec_fn=_die_with_parent,

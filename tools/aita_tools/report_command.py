@@ -27,7 +27,7 @@ def load_sweep(folder: Path) -> tuple[list[dict[str, Any]], dict[str, Any]]:
     return json.loads(results.read_text()), config
 
 
-def _cell(values: list[float], fmt: str) -> str:
+def _cell(values: list[float | None], fmt: str) -> str:
     clean = [v for v in values if v is not None and not (isinstance(v, float) and np.isnan(v))]
     if not clean:
         return "-"

@@ -12,9 +12,9 @@ from aita_allocators.core.interface import Allocator, Context
 from aita_allocators.core.typed_config import ConfigError, build
 
 
-def available() -> dict[str, type[Allocator[Any]]]:
+def available() -> dict[str, type[Allocator[Any, Any]]]:
     """Every allocator class of this package, by name."""
-    found: dict[str, type[Allocator[Any]]] = {}
+    found: dict[str, type[Allocator[Any, Any]]] = {}
     for info in pkgutil.iter_modules(__path__):
         module = importlib.import_module(f"{__name__}.{info.name}")
         for value in vars(module).values():
@@ -38,7 +38,7 @@ def make_params(name: str, section: Mapping[str, Any], aita: Mapping[str, Any] |
     return build(params_cls, data, f"allocators.{name}")
 
 
-def create(name: str, params: object, context: Context) -> Allocator[Any]:
+def create(name: str, params: object, context: Context) -> Allocator[Any, Any]:
     """An allocator instance for one run."""
     return available()[name](params, context)
 

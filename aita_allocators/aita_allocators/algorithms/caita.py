@@ -10,6 +10,7 @@ of failure. The nest's logic is :class:`~aita_allocators.algorithms.information_
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -45,11 +46,12 @@ class CaitaState:
     last_report: np.ndarray  # int64 [B], step of the last report sent
 
 
-class Caita(Allocator[CaitaState]):
+class Caita(Allocator[CaitaState, CaitaParams]):
     """Centralised ant-inspired task allocation, robot side."""
 
     name = "caita"
-    Params = CaitaParams
+    # ClassVar[type[Any]]: variants (the nest auction) bring a subclass of CaitaParams.
+    Params: ClassVar[type[Any]] = CaitaParams
     broadcasts = False
     centre = "aita_allocators.algorithms.information_centre:InformationCentre"
 
@@ -61,7 +63,7 @@ class Caita(Allocator[CaitaState]):
 
     def step(self, state: CaitaState, obs: Observation) -> tuple[CaitaState, Decision]:
         """Apply the nest's reply, then decide whether to report now or walk home."""
-        params: CaitaParams = self.params  # type: ignore[assignment]
+        params = self.params
         aita = state.aita.copy()
         last_contact, last_report = state.last_contact.copy(), state.last_report.copy()
         applied = obs.reply.delivered & ~obs.carrying

@@ -25,9 +25,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aita_allocators.core.interface import Allocator, Decision, Observation, Packets
-from aita_allocators.core.memory import Memory
-from aita_allocators.core.simple_states import decision_for, state_of
+from aita_allocators.core.gossip import Belief, TaskGossipAllocator, TaskState
+from aita_allocators.core.gossip_table import GossipTable
+from aita_allocators.core.interface import Observation
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, is_working
 
@@ -46,14 +46,6 @@ class CbaaParams:
         require(self.stickiness >= 0, sub(prefix, "stickiness"), "must be >= 0")
 
 
-@dataclass
-class CbaaState:
-    """The slot each robot holds (a task, or none) and its gossip memory."""
-
-    task: np.ndarray  # int8 [B]
-    memory: Memory
-
-
 def bids(work: np.ndarray, holding: np.ndarray, roster: int, stickiness: float) -> np.ndarray:
     """[..., N, T] bid of every robot for every task: delivered units there, the holder's
     stickiness, and a tie-break that prefers higher ids (unique per robot)."""
@@ -62,40 +54,30 @@ def bids(work: np.ndarray, holding: np.ndarray, roster: int, stickiness: float) 
     return work.astype(np.float64) + stickiness * held + ids[:, None] / (roster + 1.0) * 1e-3
 
 
-class Cbaa(Allocator[CbaaState]):
-    """Consensus-based auction on units of demand."""
+class Cbaa(TaskGossipAllocator[CbaaParams]):
+    """Consensus-based auction on units of demand: the task held is the slot held."""
 
     name = "cbaa"
     Params = CbaaParams
 
-    def initial_state(self, robot_ids: np.ndarray) -> CbaaState:
-        """Holding nothing, knowing nobody."""
-        ids = np.asarray(robot_ids, np.int64)
-        return CbaaState(np.full(ids.shape[0], NO_TASK, np.int8), Memory.initial(ids, self.context.roster))
+    def round_period(self) -> int:
+        """Consensus needs gossip to spread between two rounds."""
+        return self.params.round_period
 
-    def step(self, state: CbaaState, obs: Observation) -> tuple[CbaaState, Decision]:
-        """Merge the packet heard; on round steps run consensus then auction (in place)."""
-        params: CbaaParams = self.params  # type: ignore[assignment]
-        memory = state.memory
-        memory.merge(obs.inbox)
-        memory.note_self(obs.step, state.task, state_of(state.task), obs.work_done)
-        demand = memory.demand(obs.step, self.context.demand)
-        free = ~obs.carrying & obs.active & (obs.step % params.round_period == 0)
-        task = state.task.copy()
+    def act(self, state: TaskState, obs: Observation, belief: Belief, free: np.ndarray) -> TaskState:
+        """On round steps the free robots run consensus then auction (the state in place)."""
         if free.any():
-            task = np.where(free, self._auction(memory, demand, obs), task).astype(np.int8)
-        memory.note_self(obs.step, task, state_of(task), obs.work_done)
-        state.task = task
-        return state, decision_for(task, demand)
+            state.task = np.where(free, self._auction(state.memory, belief, obs), state.task).astype(np.int8)
+        return state
 
-    def _auction(self, memory: Memory, demand: np.ndarray, obs: Observation) -> np.ndarray:
+    def _auction(self, memory: GossipTable, belief: Belief, obs: Observation) -> np.ndarray:
         """Each hosted robot's slot after one consensus + auction round on its own view."""
-        params: CbaaParams = self.params  # type: ignore[assignment]
+        params = self.params
         n = self.context.roster
         batch = np.arange(obs.robot_ids.shape[0])
         me = obs.robot_ids
-        slots = np.ceil(np.maximum(demand, 0.0) - 1e-9)  # [B, T]
-        counted = memory.counted(obs.step, self.context.gone_after)
+        slots = np.ceil(np.maximum(belief.demand, 0.0) - 1e-9)  # [B, T]
+        counted = belief.counted()
         holding = np.where(counted & is_working(memory.state), memory.task, NO_TASK)  # [B, N]
         bid = bids(memory.work, holding, n, params.stickiness)  # [B, N, T]
         holds = holding[..., None] == np.arange(N_TASKS)  # [B, N, T]
@@ -114,7 +96,3 @@ class Cbaa(Allocator[CbaaState]):
         choice = np.argmax(score, axis=1)
         bidding = np.isfinite(score[batch, choice])
         return np.where(keeps, my_task, np.where(bidding, choice, NO_TASK)).astype(np.int8)
-
-    def packets(self, state: CbaaState) -> Packets:
-        """The whole memory (claims and work) of each hosted robot."""
-        return state.memory.packets()

@@ -5,13 +5,16 @@ refreshed by gossip (every packet carries the sender's whole memory).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import numpy as np
 
 from aita_allocators.core.aita import AitaParams, AitaState, aita_step
-from aita_allocators.core.interface import Allocator, Decision, Observation, Packets
-from aita_allocators.core.memory import Memory
+from aita_allocators.core.gossip import Belief, GossipAllocator
+from aita_allocators.core.gossip_table import GossipTable
+from aita_allocators.core.interface import Decision, Observation
 from aita_allocators.core.typed_config import require, sub
+from aita_allocators.core.vocabulary import N_TASKS
 
 
 @dataclass(frozen=True)
@@ -33,43 +36,41 @@ class DaitaState:
     """AITA state plus memory, per hosted robot."""
 
     aita: AitaState
-    memory: Memory
+    memory: GossipTable
 
 
-class Daita(Allocator[DaitaState]):
+class Daita(GossipAllocator[DaitaState, DaitaParams]):
     """Distributed ant-inspired task allocation."""
 
     name = "daita"
-    Params = DaitaParams
+    # ClassVar[type[Any]]: variants (daita_plus) bring a subclass of DaitaParams.
+    Params: ClassVar[type[Any]] = DaitaParams
 
     def initial_state(self, robot_ids: np.ndarray) -> DaitaState:
         """Resting, knowing nobody."""
         ids = np.asarray(robot_ids, np.int64)
-        return DaitaState(AitaState.initial(ids.shape[0], 3), Memory.initial(ids, self.context.roster))
+        return DaitaState(AitaState.initial(ids.shape[0], N_TASKS), GossipTable.initial(ids, self.context.roster))
 
-    def step(self, state: DaitaState, obs: Observation) -> tuple[DaitaState, Decision]:
-        """Merge the packet heard, believe, run one AITA round. Updates ``state`` in place
-        (the memory is large; copying it every step would dominate the cost)."""
-        memory = state.memory
-        memory.merge(obs.inbox)
-        memory.note_self(obs.step, state.aita.task, state.aita.state, obs.work_done)
-        demand = memory.demand(obs.step, self.context.demand)
-        supply = memory.supply(obs.step, self.context.gone_after)
-        params: DaitaParams = self.params  # type: ignore[assignment]
-        free = ~obs.carrying & obs.active & (obs.step % params.round_period == 0)
-        new = self._round(state, demand - supply, obs, free) if free.any() else state.aita
-        memory.note_self(obs.step, new.task, new.state, obs.work_done)
-        batch = obs.robot_ids.shape[0]
-        decision = Decision(task=new.task, state=new.state, potential=new.potential,
-                            go_home=np.zeros(batch, bool), report=np.zeros(batch, bool), demand_belief=demand)
-        state.aita = new
-        return state, decision
+    def round_period(self) -> int:
+        """Rounds wait for gossip to spread (see :class:`DaitaParams`)."""
+        return self.params.round_period
+
+    def labels(self, state: DaitaState) -> tuple[np.ndarray, np.ndarray]:
+        """The AITA task and state."""
+        return state.aita.task, state.aita.state
+
+    def act(self, state: DaitaState, obs: Observation, belief: Belief, free: np.ndarray) -> DaitaState:
+        """One AITA round of the free robots on their believed deficits (the state in place)."""
+        if free.any():
+            state.aita = self._round(state, belief.deficit(), obs, free)
+        return state
+
+    def decide(self, state: DaitaState, belief: Belief) -> Decision:
+        """The AITA task, state and potentials; the believed demand."""
+        batch = state.aita.task.shape[0]
+        return Decision(task=state.aita.task, state=state.aita.state, potential=state.aita.potential,
+                        go_home=np.zeros(batch, bool), report=np.zeros(batch, bool), demand_belief=belief.demand)
 
     def _round(self, state: DaitaState, deficit: np.ndarray, obs: Observation, free: np.ndarray) -> AitaState:
         """One AITA round of the free robots on their believed deficits (variants override)."""
-        params: DaitaParams = self.params  # type: ignore[assignment]
-        return aita_step(state.aita, deficit, obs.robot_ids, obs.step, self.rng, params.aita, free)
-
-    def packets(self, state: DaitaState) -> Packets:
-        """The whole memory of each hosted robot."""
-        return state.memory.packets()
+        return aita_step(state.aita, deficit, obs.robot_ids, obs.step, self.rng, self.params.aita, free)

@@ -35,5 +35,5 @@ class DaitaConfirmed(Daita):
     def _round(self, state: DaitaState, deficit: np.ndarray, obs: Observation, free: np.ndarray) -> AitaState:
         assert isinstance(state, ConfirmedState)
         new, state.last_lack = confirmed_step(state.aita, state.last_lack, deficit, obs.robot_ids, obs.step, self.rng,
-                                              self.params.aita, free)  # type: ignore[attr-defined]
+                                              self.params.aita, free)
         return new

@@ -42,8 +42,14 @@ class DaitaPlus(Daita):
     name = "daita_plus"
     Params = DaitaPlusParams
 
+    @property
+    def options(self) -> DaitaPlusParams:
+        """DAITA's parameters with the two options (``Params`` is :class:`DaitaPlusParams`)."""
+        assert isinstance(self.params, DaitaPlusParams)
+        return self.params
+
     def _round(self, state: DaitaState, deficit: np.ndarray, obs: Observation, free: np.ndarray) -> AitaState:
-        params: DaitaPlusParams = self.params  # type: ignore[assignment]
+        params = self.options
         current = state.aita
         if params.reassign_every is not None and obs.step > 0 and obs.step % params.reassign_every == 0:
             current = current.copy()

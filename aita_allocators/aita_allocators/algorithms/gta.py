@@ -12,9 +12,8 @@ from typing import Literal
 
 import numpy as np
 
-from aita_allocators.core.interface import Allocator, Decision, Observation, Packets
-from aita_allocators.core.memory import Memory
-from aita_allocators.core.simple_states import decision_for, state_of
+from aita_allocators.core.gossip import Belief, TaskGossipAllocator, TaskState
+from aita_allocators.core.interface import Observation
 from aita_allocators.core.vocabulary import NO_TASK
 
 
@@ -23,14 +22,6 @@ class GtaParams:
     """Which greedy rule."""
 
     variant: Literal["herd", "sequential"]
-
-
-@dataclass
-class GtaState:
-    """Current task and the shared-belief memory."""
-
-    task: np.ndarray  # int8 [B]
-    memory: Memory
 
 
 def sequential_greedy(residual: np.ndarray, rank: np.ndarray) -> np.ndarray:
@@ -49,40 +40,24 @@ def sequential_greedy(residual: np.ndarray, rank: np.ndarray) -> np.ndarray:
     return out
 
 
-class Gta(Allocator[GtaState]):
+class Gta(TaskGossipAllocator[GtaParams]):
     """Greedy task allocation."""
 
     name = "gta"
     Params = GtaParams
 
-    def initial_state(self, robot_ids: np.ndarray) -> GtaState:
-        """Idle, knowing nobody."""
-        ids = np.asarray(robot_ids, np.int64)
-        return GtaState(np.full(ids.shape[0], NO_TASK, np.int8), Memory.initial(ids, self.context.roster))
-
-    def step(self, state: GtaState, obs: Observation) -> tuple[GtaState, Decision]:
-        """Merge the packet heard, then take the greedy task if free (memory updated in place)."""
-        params: GtaParams = self.params  # type: ignore[assignment]
-        memory = state.memory
-        memory.merge(obs.inbox)
-        memory.note_self(obs.step, state.task, state_of(state.task), obs.work_done)
-        demand = memory.demand(obs.step, self.context.demand)
-        if params.variant == "herd":
+    def act(self, state: TaskState, obs: Observation, belief: Belief, free: np.ndarray) -> TaskState:
+        """Free robots take the greedy task."""
+        demand = belief.demand
+        if self.params.variant == "herd":
             best = np.argmax(demand, axis=1)
             greedy = np.where(demand.max(axis=1) > 0, best, NO_TASK)
         else:
-            counted = memory.counted(obs.step, self.context.gone_after)
+            counted = belief.counted()
             rows = np.arange(obs.robot_ids.shape[0])
             counted[rows, obs.robot_ids] = True
             # Rank = number of counted robots with a smaller id.
             before = np.arange(self.context.roster)[None, :] < obs.robot_ids[:, None]
             rank = (counted & before).sum(axis=1)
             greedy = sequential_greedy(demand, rank)
-        free = ~obs.carrying & obs.active
-        task = np.where(free, greedy, state.task).astype(np.int8)
-        memory.note_self(obs.step, task, state_of(task), obs.work_done)
-        return GtaState(task, memory), decision_for(task, demand)
-
-    def packets(self, state: GtaState) -> Packets:
-        """The whole memory of each hosted robot."""
-        return state.memory.packets()
+        return TaskState(np.where(free, greedy, state.task).astype(np.int8), state.memory)

@@ -13,15 +13,15 @@ its demand. Demands are mapped to 1..``demand_levels`` as the thesis did:
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
 
-from aita_allocators.core.interface import Allocator, Decision, Observation, Packets
-from aita_allocators.core.memory import Memory
+from aita_allocators.core.gossip import Belief, GossipAllocator, task_labels
+from aita_allocators.core.gossip_table import GossipTable
+from aita_allocators.core.interface import Observation
 from aita_allocators.core.random import Stream
-from aita_allocators.core.simple_states import decision_for, state_of
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import N_TASKS
 
@@ -98,10 +98,13 @@ class PsiState:
     x: np.ndarray
     x_low: np.ndarray
     x_high: np.ndarray
-    memory: Memory
+    memory: GossipTable
+    # This step's packets, read before the merge: each sender's age and task.
+    x_heard: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    task_heard: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
 
 
-class Psi(Allocator[PsiState]):
+class Psi(GossipAllocator[PsiState, PsiParams]):
     """Partitioning social inhibition."""
 
     name = "psi"
@@ -110,7 +113,7 @@ class Psi(Allocator[PsiState]):
 
     @property
     def _c(self) -> PsiPreset:
-        return self.params.constants  # type: ignore[attr-defined]
+        return self.params.constants
 
     def task_of(self, x: np.ndarray) -> np.ndarray:
         """The interval (task) holding each age."""
@@ -124,32 +127,34 @@ class Psi(Allocator[PsiState]):
         c = self._c
         x = c.x_min + (c.x_max - c.x_min) * self.rng.uniform(Stream.PSI_INIT, ids, 0)[:, 0]
         batch = ids.shape[0]
-        return PsiState(x, np.full(batch, c.x_min), np.full(batch, c.x_max), Memory.initial(ids, self.context.roster))
+        return PsiState(x, np.full(batch, c.x_min), np.full(batch, c.x_max),
+                        GossipTable.initial(ids, self.context.roster))
 
-    def step(self, state: PsiState, obs: Observation) -> tuple[PsiState, Decision]:
-        """Hear, tighten, move, forget; the task follows the age (memory updated in place)."""
-        params: PsiParams = self.params  # type: ignore[assignment]
-        c = self._c
-        memory = state.memory
-        # Read the neighbours' values before merging: the packets may be views of memory.
+    def hear(self, state: PsiState, obs: Observation) -> None:
+        """The neighbours' ages and tasks, read before the merge (the packets may be views of
+        the table being merged into)."""
         packets = obs.inbox.packets
-        has_packet = obs.inbox.packet >= 0
-        src = obs.inbox.packet[has_packet]
-        x_heard = packets.data[src, 0].copy()
-        task_heard = packets.task[src, packets.sender[src]].astype(np.int64)
-        memory.merge(obs.inbox)
+        src = obs.inbox.packet[obs.inbox.packet >= 0]
+        state.x_heard = packets.data[src, 0].copy()
+        state.task_heard = packets.task[src, packets.sender[src]].astype(np.int64)
+
+    def labels(self, state: PsiState) -> tuple[np.ndarray, np.ndarray]:
+        """The task is the interval of the age."""
+        return task_labels(self.task_of(state.x))
+
+    def act(self, state: PsiState, obs: Observation, belief: Belief, free: np.ndarray) -> PsiState:
+        """Tighten the bounds on what was heard, move, forget; the task follows the age."""
+        c = self._c
+        weights = psi_demand(belief.demand, self.params.demand_levels)
         task_now = self.task_of(state.x)
-        memory.note_self(obs.step, task_now, state_of(task_now), obs.work_done)
-        demand = memory.demand(obs.step, self.context.demand)
-        weights = psi_demand(demand, params.demand_levels)
-        free = ~obs.carrying & obs.active
         x, x_low, x_high = state.x.copy(), state.x_low.copy(), state.x_high.copy()
 
+        has_packet = obs.inbox.packet >= 0
         use = free[has_packet]
         heard = np.flatnonzero(has_packet)[use]
         if heard.size:
-            x_other = x_heard[use]
-            task_other = np.where(task_heard[use] < 0, self.task_of(x_other), task_heard[use])
+            x_other = state.x_heard[use]
+            task_other = np.where(state.task_heard[use] < 0, self.task_of(x_other), state.task_heard[use])
             mapped = map_neighbour(x_other, task_now[heard].astype(np.int64), task_other, weights[heard], c)
             mine = x[heard]
             lower = (mapped <= mine) & (mapped > x_low[heard])
@@ -164,11 +169,8 @@ class Psi(Allocator[PsiState]):
         x = np.where(free, np.clip(x + move, c.x_min, c.x_max), x)
         x_low = np.where(free, np.maximum(x_low - c.phi, c.x_min), x_low)
         x_high = np.where(free, np.minimum(x_high + c.phi, c.x_max), x_high)
+        return PsiState(x, x_low, x_high, state.memory)
 
-        task = np.where(free, self.task_of(x), task_now).astype(np.int8)
-        memory.note_self(obs.step, task, state_of(task), obs.work_done)
-        return PsiState(x, x_low, x_high, memory), decision_for(task, demand)
-
-    def packets(self, state: PsiState) -> Packets:
-        """The memory (for the demands) and each robot's age."""
-        return state.memory.packets(state.x[:, None])
+    def data(self, state: PsiState) -> np.ndarray:
+        """Each robot's age."""
+        return state.x[:, None]

@@ -33,7 +33,7 @@ class RndState:
     next_draw: np.ndarray  # int64 [B]
 
 
-class Rnd(Allocator[RndState]):
+class Rnd(Allocator[RndState, RndParams]):
     """Random task allocation."""
 
     name = "rnd"
@@ -47,7 +47,7 @@ class Rnd(Allocator[RndState]):
 
     def step(self, state: RndState, obs: Observation) -> tuple[RndState, Decision]:
         """Draw a task for robots whose period is over and that are free."""
-        params: RndParams = self.params  # type: ignore[assignment]
+        params = self.params
         due = (obs.step >= state.next_draw) & ~obs.carrying & obs.active
         drawn = self.rng.integers(Stream.RND_TASK, obs.robot_ids, obs.step, N_TASKS)[:, 0]
         task = np.where(due, drawn, state.task).astype(np.int8)

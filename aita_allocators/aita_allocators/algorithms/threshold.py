@@ -13,10 +13,10 @@ from typing import Literal
 
 import numpy as np
 
-from aita_allocators.core.interface import Allocator, Decision, Observation, Packets
-from aita_allocators.core.memory import Memory
+from aita_allocators.core.gossip import Belief, GossipAllocator, task_labels
+from aita_allocators.core.gossip_table import GossipTable
+from aita_allocators.core.interface import Observation
 from aita_allocators.core.random import Stream
-from aita_allocators.core.simple_states import decision_for, state_of
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import N_TASKS, NO_TASK
 
@@ -45,10 +45,10 @@ class ThresholdState:
 
     task: np.ndarray
     theta: np.ndarray  # [B, 3]
-    memory: Memory
+    memory: GossipTable
 
 
-class ResponseThreshold(Allocator[ThresholdState]):
+class ResponseThreshold(GossipAllocator[ThresholdState, ThresholdParams]):
     """Response-threshold task allocation."""
 
     name = "threshold"
@@ -57,23 +57,20 @@ class ResponseThreshold(Allocator[ThresholdState]):
     def initial_state(self, robot_ids: np.ndarray) -> ThresholdState:
         """Idle, every threshold at its initial value."""
         ids = np.asarray(robot_ids, np.int64)
-        p: ThresholdParams = self.params  # type: ignore[assignment]
         return ThresholdState(np.full(ids.shape[0], NO_TASK, np.int8),
-                              np.full((ids.shape[0], N_TASKS), p.theta_initial),
-                              Memory.initial(ids, self.context.roster))
+                              np.full((ids.shape[0], N_TASKS), self.params.theta_initial),
+                              GossipTable.initial(ids, self.context.roster))
 
-    def step(self, state: ThresholdState, obs: Observation) -> tuple[ThresholdState, Decision]:
-        """Engage or quit by threshold; learn thresholds if reinforced (memory in place)."""
-        p: ThresholdParams = self.params  # type: ignore[assignment]
-        memory = state.memory
-        memory.merge(obs.inbox)
-        memory.note_self(obs.step, state.task, state_of(state.task), obs.work_done)
-        demand = memory.demand(obs.step, self.context.demand)
-        supply = memory.supply(obs.step, self.context.gone_after)
-        stimulus = np.maximum(demand - supply, 0.0)
+    def labels(self, state: ThresholdState) -> tuple[np.ndarray, np.ndarray]:
+        """The task held; working robots are CORE_WORKERs."""
+        return task_labels(state.task)
+
+    def act(self, state: ThresholdState, obs: Observation, belief: Belief, free: np.ndarray) -> ThresholdState:
+        """Engage or quit by threshold; learn thresholds if reinforced."""
+        p = self.params
+        stimulus = np.maximum(belief.deficit(), 0.0)
         ids, step = obs.robot_ids, obs.step
         rows = np.arange(ids.shape[0])
-        free = ~obs.carrying & obs.active
         considered = self.rng.integers(Stream.THRESHOLD_TASK, ids, step, N_TASKS)[:, 0]
         s = stimulus[rows, considered]
         theta = state.theta[rows, considered]
@@ -88,9 +85,4 @@ class ResponseThreshold(Allocator[ThresholdState]):
             working = task >= 0
             worked[rows[working], task[working]] = True
             theta_all = np.clip(np.where(worked, theta_all - p.learn, theta_all + p.forget), p.theta_min, p.theta_max)
-        memory.note_self(step, task, state_of(task), obs.work_done)
-        return ThresholdState(task, theta_all, memory), decision_for(task, demand)
-
-    def packets(self, state: ThresholdState) -> Packets:
-        """The whole memory of each hosted robot."""
-        return state.memory.packets()
+        return ThresholdState(task, theta_all, state.memory)

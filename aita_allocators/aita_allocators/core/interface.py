@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
-from typing import ClassVar, Generic, TypeVar
+from typing import Any, ClassVar, Generic, TypeVar
 
 import numpy as np
 
@@ -103,15 +103,28 @@ class Decision:
     demand_belief: np.ndarray  # float64 [B, 3], NaN where the allocator has no belief
 
 
+@dataclass(frozen=True)
+class Context:
+    """What every allocator of a run shares: the roster size, the demand schedule, how long
+    silence means gone, and the run's one seeded generator."""
+
+    roster: int
+    demand: DemandParams
+    gone_after: int
+    rng: CounterRandom
+
+
 S = TypeVar("S")
+P = TypeVar("P")
 
 
-class Allocator(ABC, Generic[S]):
-    """Base class of every allocator. Subclasses set ``name`` (the config's word for them)
-    and ``Params`` (their parameter dataclass, built from the config section ``name``)."""
+class Allocator(ABC, Generic[S, P]):
+    """Base class of every allocator, generic in its state ``S`` and its parameters ``P``.
+    Subclasses set ``name`` (the config's word for them) and ``Params`` (their parameter
+    dataclass ``P``, built from the config section ``name``)."""
 
     name: ClassVar[str]
-    Params: ClassVar[type]
+    Params: ClassVar[type[Any]]
     #: Columns of allocator-specific data in each broadcast.
     data_width: ClassVar[int] = 0
     #: True for allocators that broadcast (and so use the radio) every step.
@@ -120,8 +133,8 @@ class Allocator(ABC, Generic[S]):
     #: (served by the nest node, or the in-process engine); None for the others.
     centre: ClassVar[str | None] = None
 
-    def __init__(self, params: object, context: Context) -> None:
-        self.params = params
+    def __init__(self, params: P, context: Context) -> None:
+        self.params: P = params
         self.context = context
         self.rng = context.rng
 
@@ -136,15 +149,3 @@ class Allocator(ABC, Generic[S]):
     @abstractmethod
     def packets(self, state: S) -> Packets:
         """What the batch broadcasts after its step (empty for allocators that do not talk)."""
-
-
-@dataclass(frozen=True)
-class Context:
-    """What every allocator of a run shares: the roster size, the demand schedule, how long
-    silence means gone, and the run's one seeded generator."""
-
-    roster: int
-    demand: DemandParams
-    gone_after: int
-    rng: CounterRandom
-

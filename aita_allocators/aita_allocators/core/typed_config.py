@@ -59,7 +59,7 @@ def _convert(value: Any, hint: Any, key: str) -> Any:
         converted = [_convert(v, item, f"{key}[{i}]") for i, v in enumerate(value)]
         return tuple(converted) if origin is tuple else converted
     if dataclasses.is_dataclass(hint):
-        return build(hint, value, key)  # type: ignore[arg-type]
+        return build(typing.cast(type, hint), value, key)
     if hint is Any:
         return value
     if hint is bool:
@@ -89,7 +89,7 @@ def build(cls: type[T], data: Any, prefix: str = "") -> T:
     if not isinstance(data, Mapping):
         raise ConfigError(where, f"must be a mapping, got {data!r}")
     hints = typing.get_type_hints(cls)
-    fields = {f.name: f for f in dataclasses.fields(cls) if f.init}  # type: ignore[arg-type]
+    fields = {f.name: f for f in dataclasses.fields(typing.cast(Any, cls)) if f.init}
     unknown = sorted(set(data) - set(fields))
     if unknown:
         raise ConfigError(f"{prefix + '.' if prefix else ''}{unknown[0]}",

@@ -36,12 +36,13 @@ N_STATES = len(State)
 STATE_NAMES = tuple(s.name.lower() for s in State)
 
 
-_FIRST_WORKING_STATE = int(State.TEMP_WORKER)
+# States from this one on supply work to their task (TEMP_WORKER and CORE_WORKER).
+FIRST_WORKING_STATE = int(State.TEMP_WORKER)
 
 
 def is_working(state: np.ndarray) -> np.ndarray:
     """True where a state supplies work to its task (TempWorker or CoreWorker)."""
-    return state >= _FIRST_WORKING_STATE
+    return state >= FIRST_WORKING_STATE
 
 
 def supply(task: np.ndarray, state: np.ndarray, counted: np.ndarray | None = None) -> np.ndarray:

@@ -139,7 +139,7 @@ def run(params: ModelParams, aita: AitaParams, robots: int, seed: int) -> ModelR
         switches += int(np.count_nonzero(now != doing))
         doing = now
     tolerance = np.maximum(params.convergence.tolerance_min, params.convergence.tolerance_fraction * demands)
-    within = (np.abs(deficits) <= tolerance).all(axis=1)
+    within = np.asarray((np.abs(deficits) <= tolerance).all(axis=1))
     window = params.convergence.window
     converged = first_stable(within, 0, window)
     events = params.events()

@@ -46,7 +46,7 @@ class RobotNode(Node):
         context = Context(roster=self.roster, demand=exp.demand, gone_after=exp.run.gone_after,
                           rng=CounterRandom(exp.run.seed))
         self.allocator = create(exp.run.allocator, exp.allocator_params, context)
-        self.state = self.allocator.initial_state([self.robot])
+        self.state = self.allocator.initial_state(np.array([self.robot], np.int64))
         self.talks = self.allocator.broadcasts
         self.caita = uses_nest(exp.run.allocator)
         self.sensing: dict[int, RobotSensing] = {}

@@ -14,6 +14,7 @@ import numpy as np
 from rosbags.highlevel import AnyReader
 
 from aita_allocators import graph as topics
+from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_STATES, N_TASKS
 
 _STATUS = re.compile(r"^/robot_(\d+)/status$")
 
@@ -51,11 +52,11 @@ def read_series(bag: Path) -> RunSeries:
     doing: dict[int, list[tuple[int, int]]] = {}
     radio_rows: list[list[int]] = []
     nest: dict[int, np.ndarray] = {}
-    final = None
+    final: Any = None
     try:
         with AnyReader([bag]) as reader:
             for connection, _, raw in reader.messages():
-                msg = reader.deserialize(raw, connection.msgtype)
+                msg: Any = reader.deserialize(raw, connection.msgtype)
                 topic = connection.topic
                 if topic == topics.DEMAND_SUPPLY:
                     steps.append(msg.step)
@@ -91,11 +92,11 @@ def read_series(bag: Path) -> RunSeries:
         rows = rows[~np.isnan(rows)]
         errors.append(rows.mean() if rows.size else np.nan)
     nest_steps = sorted(s for s in nest if s in truth)
-    labour_task = np.zeros((status_steps.size, 4))
-    labour_state = np.zeros((status_steps.size, 5))
+    labour_task = np.zeros((status_steps.size, 1 + N_TASKS))
+    labour_state = np.zeros((status_steps.size, N_STATES))
     for row, s in enumerate(status_steps):
         for task, state in doing[int(s)]:
-            working = state >= 3 and task >= 0
+            working = state >= FIRST_WORKING_STATE and task >= 0
             labour_task[row, task + 1 if working else 0] += 1
             labour_state[row, state] += 1
     radio_steps = np.asarray(sorted(radio_rows), np.float64).reshape(-1, 6)

@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from pathlib import Path
 
+from rosbags.interfaces import Connection
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
@@ -45,7 +46,7 @@ class BagWriter:
         self._store = typestore()
         self._writer = Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
         self._topics = dict(topics)
-        self._connections: dict[str, object] = {}
+        self._connections: dict[str, Connection] = {}
         self.count = 0
 
     def __enter__(self) -> BagWriter:
@@ -56,7 +57,7 @@ class BagWriter:
 
     def write(self, topic: str, stamp_ns: int, data: bytes) -> None:
         """Append one serialised message."""
-        self._writer.write(self._connections[topic], stamp_ns, data)  # type: ignore[arg-type]
+        self._writer.write(self._connections[topic], stamp_ns, data)
         self.count += 1
 
     def __exit__(self, *exc: object) -> None:

@@ -12,13 +12,8 @@ import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 from matplotlib.patches import Circle, Rectangle  # noqa: E402
 
-# Thesis colours: robots red forager, green nest processor, blue cleaner, black idle.
-ROBOT_COLOURS = {-1: "black", 0: "#d62728", 1: "#2ca02c", 2: "#1f77b4"}
-ROBOT_LABELS = {-1: "idle", 0: "forager", 1: "nest processor", 2: "cleaner"}
-# Resources: raw green, dumped grey, in transit red, processed blue.
-STAGE_COLOURS = ("#7fbf7f", "#7f7f7f", "#e377c2", "#17becf")
-STAGE_LABELS = ("raw", "dumped", "in transit", "processed")
-AREA_COLOURS = {"dump": "#9ecae1", "transit": "#f4a6c6", "waste": "#fdae6b"}
+from aita_allocators.core.vocabulary import is_working  # noqa: E402
+from aita_sim.palette import AREA_COLOURS, ROBOT_COLOURS, ROBOT_LABELS, STAGE_COLOURS, STAGE_LABELS  # noqa: E402
 
 
 def _snapshots(bag: Path) -> list[Any]:
@@ -57,7 +52,7 @@ def draw(axis: Any, snap: Any, arena: dict[str, Any], dt: float, robot_radius: f
         mask = stage == code
         axis.scatter(rx[mask], ry[mask], s=2, color=colour, label=f"{STAGE_LABELS[code]} ({mask.sum()})")
     task = np.asarray(snap.robot_task)
-    working = np.asarray(snap.robot_state) >= 3
+    working = is_working(np.asarray(snap.robot_state))
     active = np.asarray(snap.robot_active, bool)
     for i in range(task.shape[0]):
         if not active[i]:

@@ -10,8 +10,10 @@ from typing import Any
 import numpy as np
 import yaml
 
+from aita_sim.palette import TASK_COLOURS, TASK_LABELS
+from aita_sim.palette import allocator_colour as colour
 from aita_tools.errors import UserError
-from aita_tools.figures.sweep import TASK_COLOURS, TASK_LABELS, _save, colour, plt
+from aita_tools.figures.sweep import _save, plt
 
 
 def _windows(config: dict[str, Any], last_step: int) -> list[tuple[int, int, str]]:
@@ -78,7 +80,7 @@ def compare_runs(folders: list[Path], out: Path) -> Path:
 
 def memory_over_time(csv_path: Path, out: Path) -> Path:
     """Resident memory of every node process of a ROS run against the step (logs/memory.csv)."""
-    from aita_tools import memory
+    from aita_tools import resident_memory as memory
 
     rows = memory.read(csv_path)
     if not rows:

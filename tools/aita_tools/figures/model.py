@@ -10,8 +10,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-TASK_COLOURS = ("#d62728", "#2ca02c", "#1f77b4")  # forager red, nest processor green, cleaner blue
-TASK_LABELS = ("foraging", "nest processing", "cleaning")
+from aita_sim.palette import TASK_COLOURS, TASK_LABELS  # noqa: E402
+
 RULE_STYLE = {"corrected": ("#1f77b4", "o", "corrected rule min(rho+1, 3)"),
               "paper_literal": ("#d62728", "s", "printed rule max(rho+1, 3)")}
 

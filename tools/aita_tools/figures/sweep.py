@@ -13,16 +13,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-ALLOCATOR_COLOURS = {"caita": "#1f77b4", "daita": "#ff7f0e", "gta": "#2ca02c", "psi": "#d62728",
-                     "rnd": "#9467bd", "threshold": "#8c564b"}
-TASK_COLOURS = ("#d62728", "#2ca02c", "#1f77b4")  # forager red, nest processor green, cleaner blue
-TASK_LABELS = ("foraging", "nest processing", "cleaning")
-IDLE_COLOUR = "#444444"
-
-
-def colour(allocator: str) -> str:
-    """The allocator's colour (a stable fallback for allocators added later)."""
-    return ALLOCATOR_COLOURS.get(allocator, f"C{abs(hash(allocator)) % 10}")
+from aita_sim.palette import IDLE_COLOUR, TASK_COLOURS, TASK_LABELS  # noqa: E402
+from aita_sim.palette import allocator_colour as colour  # noqa: E402
 
 
 def _read(path: Path) -> dict[str, np.ndarray]:
@@ -111,7 +103,8 @@ def completion_by_robots(runs: list[dict[str, Any]], out: Path) -> Path | None:
                   for n in ns]
         means = [np.mean(v) if v else np.nan for v in values]
         spread = [np.std(v) if v else np.nan for v in values]
-        axis.errorbar(ns, means, yerr=spread, color=colour(allocator), marker="o", capsize=3, label=allocator)
+        axis.errorbar(ns, np.asarray(means, float), yerr=np.asarray(spread, float), color=colour(allocator),
+                      marker="o", capsize=3, label=allocator)
     axis.set_xlabel("robots")
     axis.set_ylabel("steps to reach the target")
     axis.set_title("Completion time by swarm size (mean ± sd over seeds)")

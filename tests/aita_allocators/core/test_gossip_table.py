@@ -4,21 +4,21 @@ from __future__ import annotations
 import numpy as np
 
 from aita_allocators.core.demand import DemandParams
+from aita_allocators.core.gossip_table import GossipTable
 from aita_allocators.core.interface import Inbox
-from aita_allocators.core.memory import Memory
 from aita_allocators.core.vocabulary import State
 
 DEMAND = DemandParams(initial=(10.0, 0.0, 0.0), increase=0.0, period=500)
 
 
-def sender_table(roster: int, sender: int, step: int, task: int, work: tuple[int, int, int]) -> Memory:
-    m = Memory.initial(np.array([sender]), roster)
+def sender_table(roster: int, sender: int, step: int, task: int, work: tuple[int, int, int]) -> GossipTable:
+    m = GossipTable.initial(np.array([sender]), roster)
     m.note_self(step, np.array([task], np.int8), np.array([State.CORE_WORKER], np.int8), np.array([work], np.uint32))
     return m
 
 
 def test_hearing_the_same_news_twice_counts_work_once() -> None:
-    me = Memory.initial(np.array([0]), 3)
+    me = GossipTable.initial(np.array([0]), 3)
     packet = sender_table(3, 1, step=5, task=0, work=(4, 0, 0)).packets()
     for _ in range(3):
         me.merge(Inbox(packet=np.array([0]), packets=packet))
@@ -27,7 +27,7 @@ def test_hearing_the_same_news_twice_counts_work_once() -> None:
 
 
 def test_an_older_packet_arriving_late_changes_nothing() -> None:
-    me = Memory.initial(np.array([0]), 3)
+    me = GossipTable.initial(np.array([0]), 3)
     new = sender_table(3, 1, step=9, task=2, work=(4, 1, 1)).packets()
     old = sender_table(3, 1, step=3, task=0, work=(2, 0, 0)).packets()
     me.merge(Inbox(packet=np.array([0]), packets=new))
@@ -39,15 +39,15 @@ def test_an_older_packet_arriving_late_changes_nothing() -> None:
 def test_gossip_spreads_second_hand_news_with_its_original_time() -> None:
     roster = 3
     a = sender_table(roster, 2, step=4, task=1, work=(0, 3, 0))
-    b = Memory.initial(np.array([1]), roster)
+    b = GossipTable.initial(np.array([1]), roster)
     b.merge(Inbox(packet=np.array([0]), packets=a.packets()))
-    me = Memory.initial(np.array([0]), roster)
+    me = GossipTable.initial(np.array([0]), roster)
     me.merge(Inbox(packet=np.array([0]), packets=b.packets()))
     assert me.heard[0, 2] == 4 and me.task[0, 2] == 1  # robot 2, heard of through robot 1
 
 
 def test_silent_robots_stop_counting_as_supply_after_gone_after() -> None:
-    me = Memory.initial(np.array([0]), 2)
+    me = GossipTable.initial(np.array([0]), 2)
     me.merge(Inbox(packet=np.array([0]), packets=sender_table(2, 1, step=10, task=0, work=(0, 0, 0)).packets()))
     assert me.supply(step=10 + 100, gone_after=100)[0, 0] == 1
     assert me.supply(step=10 + 101, gone_after=100)[0, 0] == 0
@@ -57,9 +57,9 @@ def test_silent_robots_stop_counting_as_supply_after_gone_after() -> None:
 
 
 def test_merging_from_views_of_the_same_memory_is_order_safe() -> None:
-    # In-process, every robot's table lives in one Memory and packets are views of it.
+    # In-process, every robot's table lives in one GossipTable and packets are views of it.
     roster = 4
-    shared = Memory.initial(np.arange(roster), roster)
+    shared = GossipTable.initial(np.arange(roster), roster)
     shared.note_self(1, np.array([0, 1, 2, 0], np.int8), np.full(roster, State.CORE_WORKER, np.int8),
                      np.eye(roster, 3, dtype=np.uint32))
     copy = shared.copy()

@@ -14,14 +14,11 @@ import numpy as np
 
 from aita_allocators.core.demand import DemandParams, demand_from_work
 from aita_allocators.core.interface import Inbox, Packets
-from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, State
-
-# Working states are TEMP_WORKER and above (see vocabulary.is_working).
-_TEMP = int(State.TEMP_WORKER)
+from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_TASKS, NO_TASK, State
 
 
 @dataclass
-class Memory:
+class GossipTable:
     """The hosted robots' tables. Row ``b`` belongs to robot ``robot_ids[b]``."""
 
     robot_ids: np.ndarray  # int [B]
@@ -31,7 +28,7 @@ class Memory:
     heard: np.ndarray  # int64 [B, N], -1 = never heard of
 
     @classmethod
-    def initial(cls, robot_ids: np.ndarray, roster: int) -> Memory:
+    def initial(cls, robot_ids: np.ndarray, roster: int) -> GossipTable:
         """Knowing nobody yet."""
         batch = robot_ids.shape[0]
         return cls(robot_ids=np.asarray(robot_ids, np.int64),
@@ -40,9 +37,9 @@ class Memory:
                    work=np.zeros((batch, roster, N_TASKS), np.uint32),
                    heard=np.full((batch, roster), -1, np.int64))
 
-    def copy(self) -> Memory:
+    def copy(self) -> GossipTable:
         """A deep copy."""
-        return Memory(self.robot_ids.copy(), self.task.copy(), self.state.copy(), self.work.copy(),
+        return GossipTable(self.robot_ids.copy(), self.task.copy(), self.state.copy(), self.work.copy(),
                       self.heard.copy())
 
     def merge(self, inbox: Inbox) -> None:
@@ -67,7 +64,7 @@ class Memory:
 
     def supply(self, step: int, gone_after: int) -> np.ndarray:
         """[B, 3]: believed robots working on each task."""
-        return _supply(self.task, self.state, self.heard, step, gone_after, N_TASKS, _TEMP)
+        return _supply(self.task, self.state, self.heard, step, gone_after, N_TASKS, FIRST_WORKING_STATE)
 
     def demand(self, step: int, params: DemandParams) -> np.ndarray:
         """[B, 3]: believed demand, from every known robot's work (gone robots' work counts:

@@ -6,7 +6,7 @@ import sys
 import time
 from pathlib import Path
 
-from aita_tools import memory
+from aita_tools import resident_memory as memory
 
 
 def test_the_sampler_records_a_growing_child_and_the_fit_sees_it(tmp_path: Path) -> None:
@@ -16,7 +16,7 @@ def test_the_sampler_records_a_growing_child_and_the_fit_sees_it(tmp_path: Path)
     steady = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(5)"])
     started = time.monotonic()
     path = tmp_path / "memory.csv"
-    sampler = memory.MemorySampler({"grower": grower, "steady": steady}, path, 0.05,
+    sampler = memory.ResidentMemorySampler({"grower": grower, "steady": steady}, path, 0.05,
                                    step=lambda: int(100 * (time.monotonic() - started))).start()
     time.sleep(1.6)
     sampler.stop()

@@ -28,7 +28,7 @@ def rss_mib(pid: int) -> float | None:
     return None
 
 
-class MemorySampler:
+class ResidentMemorySampler:
     """Samples the processes of a node set until stopped; rows go straight to disk."""
 
     def __init__(self, processes: Mapping[str, subprocess.Popen[bytes]], path: Path, every_s: float,
@@ -40,7 +40,7 @@ class MemorySampler:
         self._stopped = threading.Event()
         self._thread = threading.Thread(target=self._loop, name="memory-sampler", daemon=True)
 
-    def start(self) -> MemorySampler:
+    def start(self) -> ResidentMemorySampler:
         """Begin sampling (one sample immediately)."""
         self._thread.start()
         return self
