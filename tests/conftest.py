@@ -85,8 +85,8 @@ def experiment():
 def no_shared_memory_left_behind():
     """Fast DDS shared-memory files that this session's processes created and nobody holds
     any more (a participant killed or torn down without cleanup) are removed at the end."""
-    from aita_tools.launcher import _shm_files, clean_shm
+    from aita_tools.shm import clean_shm, shm_files
 
-    before = _shm_files()
+    before = shm_files()
     yield
     clean_shm(before)

@@ -79,11 +79,11 @@ def inbox_topic(robot: int) -> str:
     return f"{robot_namespace(robot)}/inbox"
 
 
-def recorded_topics(robots: int, caita: bool) -> dict[str, str]:
+def recorded_topics(robots: int, uses_nest: bool) -> dict[str, str]:
     """Topic -> type of everything a run's bag holds."""
     topics = {CLOCK: CLOCK_TYPE, SNAPSHOT: SNAPSHOT_TYPE, DEMAND_SUPPLY: DEMAND_SUPPLY_TYPE,
               RADIO_STATS: RADIO_STATS_TYPE}
-    if caita:
+    if uses_nest:
         topics[NEST_VIEW] = DEMAND_SUPPLY_TYPE
     for robot in range(robots):
         topics[status_topic(robot)] = STATUS_TYPE

@@ -15,7 +15,7 @@ from rclpy.node import Node
 from std_msgs.msg import UInt32
 
 from aita_allocators import graph
-from aita_allocators.algorithms import create_centre, uses_nest
+from aita_allocators.algorithms import create_information_centre, uses_nest
 from aita_allocators.core.interface import Context
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import convert, qos
@@ -40,7 +40,7 @@ class NestNode(Node):
         rng = CounterRandom(exp.run.seed)
         context = Context(roster=exp.run.robots, demand=exp.demand, gone_after=exp.run.gone_after, rng=rng)
         # Under allocators without a nest side the node idles (it still announces itself).
-        self.centre = create_centre(exp.run.allocator, exp.allocator_params, context) \
+        self.information_centre = create_information_centre(exp.run.allocator, exp.allocator_params, context) \
             if uses_nest(exp.run.allocator) else None
         self.medium = Medium(exp.radio, rng)
         self.stats_pub = self.create_publisher(RadioStats, graph.RADIO_STATS, qos.COUNTERS)
@@ -64,20 +64,20 @@ class NestNode(Node):
 
     def _on_step(self, msg: WorldStep) -> None:
         step = int(msg.step)
-        if self.centre is not None and step % self.exp.record.status_every == 0:
-            view = self.centre.view(step)
+        if self.information_centre is not None and step % self.exp.record.status_every == 0:
+            view = self.information_centre.view(step)
             self.view_pub.publish(messages.demand_supply(step, self.exp.run.dt, view.demand, view.supply, 0))
 
     def _on_report(self, request: Report.Request, response: Report.Response) -> Report.Response:
         problem = report_problem(request, self.exp.run.robots, self.latest_step)
-        if problem is None and self.centre is None:
+        if problem is None and self.information_centre is None:
             problem = f"allocator {self.exp.run.allocator} has no nest side"
-        if problem is not None or self.centre is None:
+        if problem is not None or self.information_centre is None:
             self.rejected.drop("report", problem or "no nest side")
             response.delivered = False
             return response
         self.latest_step = int(request.step)
-        legs = exchange(self.centre, self.medium, convert.reports_from_request(request))
+        legs = exchange(self.information_centre, self.medium, convert.reports_from_request(request))
         if legs.answered[0]:
             convert.fill_response(response, legs)
         else:

@@ -32,14 +32,14 @@ class Exchange:
     counts: RadioCounts
 
 
-class Centre(Protocol):
-    """The nest's logic of an allocator with a nest side (see ``Allocator.centre``)."""
+class ReportHandler(Protocol):
+    """The information centre of an allocator with a nest side (``Allocator.information_centre``)."""
 
     def handle(self, reports: Reports) -> Replies:
         """Answer a batch of reports of one step."""
 
 
-def exchange(centre: Centre, medium: Medium, reports: Reports) -> Exchange:
+def exchange(information_centre: ReportHandler, medium: Medium, reports: Reports) -> Exchange:
     """Carry ``reports`` (one step's) to the nest's information centre and its replies back."""
     ids = np.asarray(reports.robot_ids, np.int64)
     rows = ids.shape[0]
@@ -50,7 +50,7 @@ def exchange(centre: Centre, medium: Medium, reports: Reports) -> Exchange:
     demand = np.zeros((rows, N_TASKS))
     hit = np.flatnonzero(reached)
     if hit.size:
-        replies = centre.handle(Reports(step=reports.step, robot_ids=ids[hit], task=reports.task[hit],
+        replies = information_centre.handle(Reports(step=reports.step, robot_ids=ids[hit], task=reports.task[hit],
                                         state=reports.state[hit], potential=reports.potential[hit],
                                         work=reports.work[hit], carrying=reports.carrying[hit]))
         back = medium.leg(reports.step, ids[hit], Stream.REPLY_LOSS)

@@ -90,11 +90,17 @@ def _lazy(name: str) -> Handler:
 
 
 def _bag(args: argparse.Namespace) -> int:
-    from aita_tools import inspect_commands
+    if args.action == "play":
+        from aita_tools.bag_play import bag_play
 
-    actions = {"info": inspect_commands.bag_info, "play": inspect_commands.bag_play,
-               "recover": inspect_commands.bag_recover}
-    return int(actions[args.action](args))
+        return bag_play(args)
+    if args.action == "recover":
+        from aita_tools.bag_recover import bag_recover
+
+        return bag_recover(args)
+    from aita_tools.inspect_commands import bag_info
+
+    return bag_info(args)
 
 
 def _metrics(args: argparse.Namespace) -> int:

@@ -1,4 +1,6 @@
-"""``aita node``, ``aita topic`` and ``aita bag``: the project's own ``ros2`` CLI equivalents.
+"""``aita node``, ``aita topic`` and ``aita bag info``: the project's own ``ros2`` CLI equivalents
+for inspecting a run (replaying one is :mod:`aita_tools.bag_play`, salvaging a cut bag
+:mod:`aita_tools.bag_recover`).
 
 The ``ros2`` command cannot be installed from PyPI; these use rclpy's graph API with the same
 names and output shapes. Inspect a live run on its domain: ``aita node list --domain N``
@@ -8,9 +10,7 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 import time
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -24,7 +24,8 @@ def add_domain_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--run", help="a run folder: use the domain its launcher recorded")
 
 
-def _domain(args: argparse.Namespace) -> None:
+def use_domain(args: argparse.Namespace) -> None:
+    """Point this process at the run's ROS domain (from --domain, --run or the environment)."""
     if getattr(args, "run", None):
         marker = Path(args.run) / "ros_domain"
         if not marker.is_file():
@@ -40,7 +41,7 @@ class _Graph:
     """A short-lived node that waits for discovery, then answers graph questions."""
 
     def __init__(self, args: argparse.Namespace, settle_s: float = 1.5) -> None:
-        _domain(args)
+        use_domain(args)
         self.containment = dds.contain()
         import rclpy
 
@@ -147,7 +148,8 @@ def topic(args: argparse.Namespace) -> int:
     return 0
 
 
-def _bag_folder(path: str) -> Path:
+def bag_folder(path: str) -> Path:
+    """The rosbag2 folder of a bag or run folder (a clear error when there is none)."""
     folder = Path(path)
     if (folder / "bag" / "metadata.yaml").is_file():
         folder = folder / "bag"
@@ -160,7 +162,7 @@ def bag_info(args: argparse.Namespace) -> int:
     """Like ``ros2 bag info``: files, duration, and message count per topic."""
     from rosbags.highlevel import AnyReader
 
-    folder = _bag_folder(args.bag)
+    folder = bag_folder(args.bag)
     try:
         with AnyReader([folder]) as reader:
             files = sorted(p.name for p in folder.glob("*.mcap"))
@@ -178,105 +180,4 @@ def bag_info(args: argparse.Namespace) -> int:
         raise
     except Exception as error:  # noqa: BLE001 - any rosbags/mcap failure means an unreadable bag
         raise UserError(f"{folder}: cannot read the bag ({type(error).__name__}: {error})") from None
-    return 0
-
-
-def _recorded(folder: Path, topics: list[str] | None) -> Iterator[tuple[str, str, int, bytes]]:
-    from rosbags.highlevel import AnyReader
-
-    with AnyReader([folder]) as reader:
-        wanted = [c for c in reader.connections if not topics or c.topic in topics]
-        for connection, stamp, raw in reader.messages(connections=wanted):
-            yield connection.topic, connection.msgtype, stamp, bytes(raw)
-
-
-def bag_play(args: argparse.Namespace) -> int:
-    """Republish a recorded run with /clock, at ``--rate`` times simulated time."""
-    folder = _bag_folder(args.bag)
-    if args.rate <= 0:
-        raise UserError("--rate must be > 0")
-    if not os.environ.get("ROS_DOMAIN_ID") and args.domain is None and not args.run:
-        args.domain = None  # contain() claims a fresh domain; it is printed below
-    elif args.run or args.domain is not None:
-        _domain(args)
-    containment = dds.contain()
-    import rclpy
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
-
-    rclpy.init(args=[])
-    node = rclpy.create_node("aita_bag_play")
-    publishers: dict[str, Any] = {}
-    print(f"playing {folder} on ROS domain {containment.domain_id} at x{args.rate}", file=sys.stderr)
-    qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-    sent = 0
-    started_wall: float | None = None
-    first_stamp = 0
-    try:
-        for topic_name, type_name, stamp, raw in _recorded(folder, args.topics):
-            if topic_name not in publishers:
-                publishers[topic_name] = node.create_publisher(message_class(type_name), topic_name, qos)
-            if started_wall is None:
-                started_wall, first_stamp = time.monotonic(), stamp
-            due = started_wall + (stamp - first_stamp) / 1e9 / args.rate
-            delay = due - time.monotonic()
-            if delay > 0:
-                time.sleep(delay)
-            publishers[topic_name].publish(raw)
-            sent += 1
-            if args.limit and sent >= args.limit:
-                break
-    except KeyboardInterrupt:
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-        del containment
-    print(f"published {sent} messages", file=sys.stderr)
-    return 0
-
-
-def bag_recover(args: argparse.Namespace) -> int:
-    """Salvage a bag cut short (recorder SIGKILLed: no metadata.yaml, no MCAP summary): stream the
-    .mcap's complete records and write them into a new, complete rosbag2 folder."""
-    from mcap.exceptions import McapError
-    from mcap.records import Channel, Message, Schema
-    from mcap.stream_reader import StreamReader
-    from rosbags.rosbag2 import StoragePlugin, Writer
-
-    from aita_sim.recording.bag import typestore
-
-    folder = Path(args.bag)
-    if (folder / "bag").is_dir():
-        folder = folder / "bag"
-    files = sorted(folder.glob("*.mcap"))
-    if not files:
-        raise UserError(f"{args.bag}: no .mcap file to recover")
-    out = Path(args.out) if args.out else folder.with_name(folder.name + "-recovered")
-    if out.exists():
-        raise UserError(f"{out} already exists: choose another --out")
-    schemas: dict[int, str] = {}
-    channels: dict[int, tuple[str, str]] = {}
-    messages: list[tuple[int, int, bytes]] = []
-    cut = None
-    with files[0].open("rb") as stream:
-        try:
-            for record in StreamReader(stream, skip_magic=False, emit_chunks=False).records:
-                if isinstance(record, Schema):
-                    schemas[record.id] = record.name
-                elif isinstance(record, Channel):
-                    channels[record.id] = (record.topic, schemas.get(record.schema_id, ""))
-                elif isinstance(record, Message):
-                    messages.append((record.channel_id, record.log_time, bytes(record.data)))
-        except (McapError, EOFError, ValueError, OSError) as error:
-            cut = f"{type(error).__name__}: {error}"
-    if not messages:
-        raise UserError(f"{files[0]}: nothing recoverable (the recorder died before its first chunk was written)")
-    store = typestore()
-    with Writer(out, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
-        connections = {cid: writer.add_connection(topic, msgtype, typestore=store)
-                       for cid, (topic, msgtype) in channels.items()}
-        for cid, stamp, data in sorted(messages, key=lambda m: m[1]):
-            writer.write(connections[cid], stamp, data)
-    print(f"recovered {len(messages)} messages on {len(channels)} topics into {out}"
-          + (f" (the file ends in a cut record: {cut})" if cut else ""))
     return 0

@@ -8,7 +8,6 @@ and run on this run's own ROS domain, on loopback only.
 """
 from __future__ import annotations
 
-import os
 import queue
 import subprocess
 import sys
@@ -25,6 +24,7 @@ from aita_sim.ros import control
 from aita_tools.errors import UserError
 from aita_tools.processes import spawn_python, stop
 from aita_tools.resident_memory import ResidentMemorySampler
+from aita_tools.shm import clean_shm, shm_files
 
 NEST_MODULE = "aita_nest.nest_node"
 
@@ -73,46 +73,6 @@ def write_params_file(exp: Any, config_file: Path, path: Path) -> Path:
     return path
 
 
-def _shm_files() -> set[str]:
-    try:
-        return {f for f in os.listdir("/dev/shm") if "fastrtps" in f or "fastdds" in f}
-    except OSError:
-        return set()
-
-
-def _open_shm_files() -> set[str]:
-    """/dev/shm files some process still has open or mapped."""
-    held = set()
-    for pid in os.listdir("/proc"):
-        if not pid.isdigit():
-            continue
-        try:
-            for line in open(f"/proc/{pid}/maps"):
-                if "/dev/shm/" in line:
-                    held.add(line.rsplit("/dev/shm/", 1)[1].strip())
-            for fd in os.listdir(f"/proc/{pid}/fd"):
-                target = os.readlink(f"/proc/{pid}/fd/{fd}")
-                if target.startswith("/dev/shm/"):
-                    held.add(target[len("/dev/shm/"):])
-        except OSError:
-            continue
-    return held
-
-
-def clean_shm(before: set[str]) -> list[str]:
-    """Remove Fast DDS shared-memory files this run created that nobody holds any more
-    (left behind when a process was killed)."""
-    removed = []
-    held = _open_shm_files()
-    for name in sorted(_shm_files() - before - held):
-        try:
-            os.unlink(f"/dev/shm/{name}")
-            removed.append(name)
-        except OSError:
-            pass
-    return removed
-
-
 def start(exp: Any, out: Path) -> NodeSet:
     """Start the node set of a run whose folder (config.yaml) is ``out``."""
     from aita_allocators.algorithms import available
@@ -123,7 +83,7 @@ def start(exp: Any, out: Path) -> NodeSet:
     logs.mkdir(exist_ok=True)
     nodes = NodeSet(config=config, ros_args=["--ros-args", "--params-file", str(params), "--log-level", "warn"],
                     log_dir=logs)
-    nodes.launch("recorder", "aita_tools.recorder", "--bag", str((out / "bag").resolve()))
+    nodes.launch("recorder", "aita_tools.recorder_node", "--bag", str((out / "bag").resolve()))
     # The nest runs in every run (the information centre is part of the system); only CAITA
     # robots call it, and the world waits for it only then.
     nodes.launch("nest", NEST_MODULE)
@@ -159,7 +119,7 @@ def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
     (Path(out) / "ros_domain").write_text(f"{containment.domain_id}\n")
     print(f"ROS domain {containment.domain_id}: inspect the live run with 'aita node list --run {out}'",
           file=sys.stderr, flush=True)
-    before = _shm_files()
+    before = shm_files()
     started = time.perf_counter()
     nodes = start(exp, Path(out))
     world = nodes.processes["world"]

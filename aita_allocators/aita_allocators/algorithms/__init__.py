@@ -45,12 +45,12 @@ def create(name: str, params: object, context: Context) -> Allocator[Any, Any]:
 
 def uses_nest(name: str) -> bool:
     """Whether the robots of allocator ``name`` report to the nest."""
-    return available()[name].centre is not None
+    return available()[name].information_centre is not None
 
 
-def create_centre(name: str, params: object, context: Context) -> Any:
+def create_information_centre(name: str, params: object, context: Context) -> Any:
     """The nest-side logic of allocator ``name`` (see :attr:`Allocator.centre`)."""
-    path = available()[name].centre
+    path = available()[name].information_centre
     if path is None:
         raise ValueError(f"allocator {name!r} has no nest side")
     module, _, cls = path.partition(":")

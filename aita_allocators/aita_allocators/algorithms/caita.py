@@ -53,7 +53,7 @@ class Caita(Allocator[CaitaState, CaitaParams]):
     # ClassVar[type[Any]]: variants (the nest auction) bring a subclass of CaitaParams.
     Params: ClassVar[type[Any]] = CaitaParams
     broadcasts = False
-    centre = "aita_allocators.algorithms.information_centre:InformationCentre"
+    information_centre = "aita_allocators.algorithms.information_centre:InformationCentre"
 
     def initial_state(self, robot_ids: np.ndarray) -> CaitaState:
         """Resting, never reported."""

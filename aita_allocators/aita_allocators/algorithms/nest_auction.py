@@ -42,7 +42,7 @@ class NestAuction(Caita):
 
     name = "nest_auction"
     Params = NestAuctionParams
-    centre = "aita_allocators.algorithms.nest_auction:AuctionCentre"
+    information_centre = "aita_allocators.algorithms.nest_auction:AuctionCentre"
 
 
 class AuctionCentre:

@@ -131,7 +131,7 @@ class Allocator(ABC, Generic[S, P]):
     broadcasts: ClassVar[bool] = True
     #: "module:Class" of the nest-side logic for allocators whose robots report to the nest
     #: (served by the nest node, or the in-process engine); None for the others.
-    centre: ClassVar[str | None] = None
+    information_centre: ClassVar[str | None] = None
 
     def __init__(self, params: P, context: Context) -> None:
         self.params: P = params

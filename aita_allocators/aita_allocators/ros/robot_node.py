@@ -48,7 +48,7 @@ class RobotNode(Node):
         self.allocator = create(exp.run.allocator, exp.allocator_params, context)
         self.state = self.allocator.initial_state(np.array([self.robot], np.int64))
         self.talks = self.allocator.broadcasts
-        self.caita = uses_nest(exp.run.allocator)
+        self.uses_nest = uses_nest(exp.run.allocator)
         self.sensing: dict[int, RobotSensing] = {}
         self.inbox: dict[int, RadioPacket] = {}
         self.reply: Report.Response | None = None
@@ -62,7 +62,7 @@ class RobotNode(Node):
         if self.talks:
             self.create_subscription(RadioPacket, graph.inbox_topic(r), self._on_inbox, qos.STATE)
         self.status_pub = self.create_publisher(RobotStatus, graph.status_topic(r), qos.COUNTERS)
-        self.report_client = self.create_client(Report, graph.REPORT_SERVICE) if self.caita else None
+        self.report_client = self.create_client(Report, graph.REPORT_SERVICE) if self.uses_nest else None
         self.assignment_pub: Any = None
         self._ready_timer = self.create_timer(0.05, self._check_ready)
 

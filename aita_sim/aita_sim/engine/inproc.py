@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from aita_allocators.algorithms import create, create_centre, uses_nest
+from aita_allocators.algorithms import create, create_information_centre, uses_nest
 from aita_allocators.algorithms.information_centre import Reports
 from aita_allocators.core.interface import Context, Inbox, NestReply, Observation
 from aita_allocators.core.random import CounterRandom
@@ -51,7 +51,7 @@ class Simulation:
         self.world = World(exp.world, n, self.rng)
         self.context = Context(roster=n, demand=exp.demand, gone_after=exp.run.gone_after, rng=self.rng)
         self.allocator = create(exp.run.allocator, exp.allocator_params, self.context)
-        self.centre = create_centre(exp.run.allocator, exp.allocator_params, self.context) \
+        self.information_centre = create_information_centre(exp.run.allocator, exp.allocator_params, self.context) \
             if uses_nest(exp.run.allocator) else None
         self.medium = Medium(exp.radio, self.rng)
         self.ids = np.arange(n)
@@ -83,15 +83,16 @@ class Simulation:
             counts.add(delivery.counts)
         if recorder is not None:
             recorder.statuses(k, world, packets, decision, live)
-        if self.centre is not None and self.schedule.nest_event(k) is NestEvent.UP:
+        if self.information_centre is not None and self.schedule.nest_event(k) is NestEvent.UP:
             # The respawned nest process starts with an empty table.
-            self.centre = create_centre(self.exp.run.allocator, self.exp.allocator_params, self.context)
-        if self.centre is not None and self.schedule.nest_reachable(k):
+            self.information_centre = create_information_centre(self.exp.run.allocator, self.exp.allocator_params,
+                                                                self.context)
+        if self.information_centre is not None and self.schedule.nest_reachable(k):
             counts.add(self._reports(k, decision, live, obs))
             if recorder is not None:
-                view = self.centre.view(k)
+                view = self.information_centre.view(k)
                 recorder.nest(k, view.demand, view.supply)
-        elif self.centre is not None:
+        elif self.information_centre is not None:
             # Nothing reaches a nest that is down, and nobody is there to count it.
             self.reply = NestReply.nothing(self.ids.shape[0])
         if recorder is not None:
@@ -100,9 +101,9 @@ class Simulation:
         return counts
 
     def _reports(self, k: int, decision: Any, live: np.ndarray, obs: Observation) -> RadioCounts:
-        assert self.centre is not None
+        assert self.information_centre is not None
         reporters = np.flatnonzero(decision.report & live)
-        legs = exchange(self.centre, self.medium, Reports(
+        legs = exchange(self.information_centre, self.medium, Reports(
             step=k, robot_ids=reporters, task=decision.task[reporters], state=decision.state[reporters],
             potential=decision.potential[reporters], work=obs.work_done[reporters], carrying=obs.carrying[reporters]))
         self.reply = NestReply.nothing(self.ids.shape[0])
@@ -128,7 +129,7 @@ def run(exp: Experiment, bag: Path | None, progress: bool = True, on_step: StepH
                disable=not progress, smoothing=0.1)
     recorder_cm: Any = None
     if bag is not None:
-        from aita_sim.engine.recorder import StepRecorder
+        from aita_sim.engine.step_recorder import StepRecorder
 
         recorder_cm = StepRecorder(bag, exp)
     recorder = recorder_cm.__enter__() if recorder_cm else None

@@ -61,7 +61,7 @@ class WorldNode(Node):
         self.dt = exp.run.dt
         self.world = World(exp.world, self.n, CounterRandom(exp.run.seed))
         self.talks = available()[exp.run.allocator].broadcasts
-        self.caita = uses_nest(exp.run.allocator)
+        self.uses_nest = uses_nest(exp.run.allocator)
         self.clock_pub = self.create_publisher(Clock, graph.CLOCK, qos.COUNTERS)
         self.step_pub = self.create_publisher(WorldStep, graph.WORLD_STEP, qos.COUNTERS)
         self.demand_pub = self.create_publisher(DemandSupply, graph.DEMAND_SUPPLY, qos.COUNTERS)
@@ -87,7 +87,7 @@ class WorldNode(Node):
         self.old_nest_pid: int | None = None
         self.holding: str | None = None  # "down" | "up" | "respawned" while a transition runs
         self.control: queue.Queue[str] = queue.Queue()
-        if self.caita or self.faults.nest_down_at is not None:
+        if self.uses_nest or self.faults.nest_down_at is not None:
             self.create_subscription(UInt32, graph.NEST_READY, self._on_nest_ready, qos.LATCHED)
         if self.faults.nest_down_at is not None:
             threading.Thread(target=self._read_control, daemon=True).start()
@@ -103,7 +103,7 @@ class WorldNode(Node):
         ok &= all(self.count_publishers(graph.assignment_topic(i)) >= 1 for i in range(self.n))
         for pub in (self.demand_pub, self.snapshot_pub, self.finished_pub, self.clock_pub):
             ok &= pub.get_subscription_count() >= 1
-        ok &= self.step_pub.get_subscription_count() >= int(self.talks) + int(self.caita)
+        ok &= self.step_pub.get_subscription_count() >= int(self.talks) + int(self.uses_nest)
         return bool(ok)
 
     def _read_control(self) -> None:

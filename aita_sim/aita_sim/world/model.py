@@ -16,10 +16,12 @@ import numpy as np
 
 from aita_allocators.core.random import CounterRandom, Stream
 from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, TASK_NAMES, is_working
-from aita_sim.world import kernels
+from aita_sim.world import draws, navigation, resources
 from aita_sim.world.arena import DUMP, FORAGE, Arena
-from aita_sim.world.kernels import DUMPED, IN_TRANSIT, PROCESSED, RAW  # noqa: F401 (the stages live here too)
+from aita_sim.world.geometry import Box, areas_of
+from aita_sim.world.navigation import GoalParams
 from aita_sim.world.params import WorldParams
+from aita_sim.world.resources import DUMPED, IN_TRANSIT, PROCESSED, RAW  # noqa: F401 (the stages live here too)
 from aita_sim.world.spatial import close_pairs
 
 
@@ -66,7 +68,7 @@ class World:
         n, m = self.robots, self.params.arena.resources
         ids = np.arange(n)
         pos = self._place_robots(ids)
-        heading = (self._uniform(ids, 0, 1, salt=1)[:, 0] * 2 - 1) * np.pi
+        heading = (self._uniform(ids, 0, 1, salt=draws.HEADING)[:, 0] * 2 - 1) * np.pi
         return WorldState(
             step=0, pos=pos, heading=heading, waypoint=pos.copy(), waypoint_step=np.full(n, -(10**9)),
             activity=np.full(n, NO_TASK, np.int8), task=np.full(n, NO_TASK, np.int8),
@@ -84,7 +86,7 @@ class World:
         pos = np.zeros((ids.size, 2))
         todo = ids.copy()
         for attempt in range(1000):
-            u = self._uniform(todo, 0, 2, salt=100 + attempt)
+            u = self._uniform(todo, 0, 2, salt=draws.ROBOT_PLACEMENT + attempt)
             pos[todo] = self.arena.point_in(np.full(todo.size, FORAGE), u, margin=2 * r)
             i, j, _ = close_pairs(pos, 2.2 * r)
             clash = np.unique(np.maximum(i, j))
@@ -100,7 +102,7 @@ class World:
         for attempt in range(1000):
             if todo.size == 0:
                 break
-            u = self.rng.uniform(Stream.WORLD, todo, 0, 2, other=10_000 + attempt)
+            u = self.rng.uniform(Stream.WORLD, todo, 0, 2, other=draws.RESOURCE_PLACEMENT + attempt)
             pos[todo] = self.arena.point_in(np.full(todo.size, FORAGE), u, margin=self.params.robot.radius)
             todo = todo[self.arena.area_of(pos[todo]) != FORAGE]
         return pos
@@ -114,7 +116,7 @@ class World:
 
     def areas(self) -> np.ndarray:
         """Area code of every robot."""
-        return kernels.areas_of(self.state.pos, self.arena.areas)
+        return areas_of(self.state.pos, self.arena.areas)
 
     def processed(self) -> int:
         """Resources fully processed so far."""
@@ -147,28 +149,28 @@ class World:
         s.switches += changed
         s.activity = activity
 
-        hw, hh, areas, key = a.half_width, a.half_height, a.areas, self.rng.seed_key
+        box, key = Box(a.half_width, a.half_height, a.areas), self.rng.seed_key
+        goals = GoalParams(p.radius, p.waypoint_reached, p.waypoint_timeout, p.forage_memory_steps,
+                           p.forage_memory_radius)
         stop = np.empty(self.robots, bool)
         carried_stage = s.res_stage[np.maximum(s.carrying, 0)].astype(np.int64)
-        kernels.choose_goals(k, key, live, s.carrying, np.asarray(go_home, bool), changed, s.activity, s.pos,
-                             s.waypoint, s.waypoint_step, carried_stage, p.radius, p.waypoint_reached,
-                             p.waypoint_timeout, hw, hh, areas, stop, s.forage_point, s.forage_step,
-                             p.forage_memory_steps, p.forage_memory_radius)
+        navigation.choose_goals(k, key, goals, box, live, s.carrying, np.asarray(go_home, bool), changed, s.activity,
+                                s.pos, s.waypoint, s.waypoint_step, carried_stage, s.forage_point, s.forage_step, stop)
         old = s.pos.copy()
         if p.avoidance:
-            push = kernels.repulsion(s.pos, s.active, live, p.radius, p.sensor_range, hw, hh)
+            push = navigation.repulsion(s.pos, s.active, live, p.radius, p.sensor_range, box)
         else:
             push = np.zeros_like(s.pos)
-        kernels.drive(s.waypoint, stop, push, s.pos, s.heading, p.avoid_gain if p.avoidance else 0.0,
-                      p.turn_gain, p.max_speed, p.wheel_base, self.params.dt)
-        kernels.contacts(s.pos, s.active, p.radius, p.contact_passes, hw, hh)
-        kernels.travelled(old, s.pos, live, s.distance)
-        kernels.drop(live, s.carrying, s.pos, s.waypoint, s.work, s.res_pos, s.res_stage, s.res_carrier,
-                     p.waypoint_reached, areas)
-        kernels.pick(k, key, live, s.carrying, s.activity, s.leaving, s.pos, s.waypoint, s.waypoint_step,
-                     s.res_pos, s.res_stage, s.res_carrier, p.pickup_radius, p.radius, hw, hh, areas,
-                     s.forage_point, s.forage_step)
-        kernels.carry(s.pos, s.res_pos, s.carrying)
+        navigation.drive(s.waypoint, stop, push, s.pos, s.heading, p.avoid_gain if p.avoidance else 0.0,
+                         p.turn_gain, p.max_speed, p.wheel_base, self.params.dt)
+        navigation.contacts(s.pos, s.active, p.radius, p.contact_passes, box)
+        navigation.travelled(old, s.pos, live, s.distance)
+        resources.drop(live, s.carrying, s.pos, s.waypoint, s.work, s.res_pos, s.res_stage, s.res_carrier,
+                       p.waypoint_reached, a.areas)
+        resources.pick(k, key, box, p.pickup_radius, p.radius, live, s.carrying, s.activity, s.leaving, s.pos,
+                       s.waypoint, s.waypoint_step, s.res_pos, s.res_stage, s.res_carrier, s.forage_point,
+                       s.forage_step)
+        resources.carry(s.pos, s.res_pos, s.carrying)
         s.step = k + 1
 
     def _workforce(self, k: int) -> None:
@@ -187,7 +189,7 @@ class World:
             s.leaving[:] = False
             s.active[back] = True
             ids = np.flatnonzero(back)
-            u = self._uniform(ids, k, 2, salt=3)
+            u = self._uniform(ids, k, 2, salt=draws.RETURN_POINT)
             s.pos[ids] = self.arena.point_in(np.full(ids.size, DUMP), u, margin=self.params.robot.radius)
             s.waypoint_step[ids] = -(10**9)
         if f.fail_at is not None and k == f.fail_at and f.fail_robots:

@@ -71,7 +71,7 @@ def reports(step: int, ids, work=None, carrying=None) -> Reports:
 
 
 def test_the_nest_auction_awards_units_renews_and_lets_contracts_lapse(default_config) -> None:
-    from aita_allocators.algorithms import create_centre
+    from aita_allocators.algorithms import create_information_centre
     from aita_allocators.core.interface import Context
     from aita_allocators.core.random import CounterRandom
     from aita_sim.config import experiment_from_mapping
@@ -79,17 +79,17 @@ def test_the_nest_auction_awards_units_renews_and_lets_contracts_lapse(default_c
     data = {**default_config, "run": {**default_config["run"], "allocator": "nest_auction", "robots": 10}}
     data["demand"] = {**data["demand"], "initial": [3.0, 0.0, 0.0], "increase": 0.0}
     exp = experiment_from_mapping(data)
-    centre = create_centre("nest_auction", exp.allocator_params,
+    information_centre = create_information_centre("nest_auction", exp.allocator_params,
                            Context(roster=10, demand=exp.demand, gone_after=1000, rng=CounterRandom(0)))
-    first = centre.handle(reports(10, range(10)))
+    first = information_centre.handle(reports(10, range(10)))
     assert (first.task == 0).sum() == 3 and (first.task[first.task != 0] == -1).all()
     winners = first.robot_ids[first.task == 0]
     # Renewal keeps the units with their holders; a fresh bidder finds none open.
-    again = centre.handle(reports(20, winners))
+    again = information_centre.handle(reports(20, winners))
     assert (again.task == 0).all()
-    assert centre.handle(reports(21, [int(np.setdiff1d(np.arange(10), winners)[0])])).task[0] == -1
+    assert information_centre.handle(reports(21, [int(np.setdiff1d(np.arange(10), winners)[0])])).task[0] == -1
     # Contracts not renewed lapse: later bidders win the units back.
     late = 21 + exp.allocator_params.contract_steps + 1
     others = np.setdiff1d(np.arange(10), winners)
-    after = centre.handle(reports(late, others))
+    after = information_centre.handle(reports(late, others))
     assert (after.task == 0).sum() == 3

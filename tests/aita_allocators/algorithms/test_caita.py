@@ -23,7 +23,7 @@ def loop(alloc, observe, robots, steps, lose_reports=0.0, lose_replies=0.0, in_d
     """Every robot home: report when allowed, lose legs at random."""
     rng = np.random.default_rng(seed)
     ids = np.arange(robots)
-    centre = centre_for(alloc)
+    information_centre = centre_for(alloc)
     state = alloc.initial_state(ids)
     reply = NestReply.nothing(robots)
     work = np.zeros((robots, 3), np.uint32) if work is None else work
@@ -37,22 +37,22 @@ def loop(alloc, observe, robots, steps, lose_reports=0.0, lose_replies=0.0, in_d
         reply = NestReply.nothing(robots)
         sent = np.flatnonzero(decision.report & (rng.uniform(size=robots) >= lose_reports))
         if sent.size:
-            answer = centre.handle(reports_of(step, sent, decision, work))
+            answer = information_centre.handle(reports_of(step, sent, decision, work))
             back = rng.uniform(size=sent.size) >= lose_replies
             got = sent[back]
             reply.delivered[got] = True
             reply.task[got], reply.state[got], reply.potential[got] = (answer.task[back], answer.state[back],
                                                                      answer.potential[back])
-    return centre, state, decision
+    return information_centre, state, decision
 
 
 def test_caita_allocates_the_demand_through_the_nest(make_allocator, observe) -> None:
     alloc = make_allocator("caita", 30, demand=(6.0, 4.0, 2.0), report_interval=1)
-    centre, _, decision = loop(alloc, observe, 30, 300)
+    information_centre, _, decision = loop(alloc, observe, 30, 300)
     working = decision.state >= State.TEMP_WORKER
     counts = np.bincount(decision.task[working], minlength=3)
     assert np.all(np.abs(counts - np.array([6, 4, 2])) <= 1), counts
-    view = centre.view(300)
+    view = information_centre.view(300)
     np.testing.assert_array_equal(view.demand, [6.0, 4.0, 2.0])
 
 
@@ -81,42 +81,42 @@ def test_robots_away_from_home_walk_back_after_report_period(make_allocator, obs
 
 def test_report_work_is_counted_once_even_if_reported_twice(make_allocator) -> None:
     alloc = make_allocator("caita", 3, demand=(10.0, 0.0, 0.0))
-    centre = centre_for(alloc)
+    information_centre = centre_for(alloc)
     one = Reports(step=1, robot_ids=np.array([0]), task=np.array([0], np.int8),
                   state=np.array([State.CORE_WORKER], np.int8), potential=np.zeros((1, 3), np.int16),
                   work=np.array([[3, 0, 0]], np.uint32), carrying=np.array([False]))
-    centre.handle(one)
-    centre.handle(Reports(**{**one.__dict__, "step": 2}))  # same counters again, next step
-    assert list(centre.view(3).demand) == [7.0, 3.0, 0.0]
+    information_centre.handle(one)
+    information_centre.handle(Reports(**{**one.__dict__, "step": 2}))  # same counters again, next step
+    assert list(information_centre.view(3).demand) == [7.0, 3.0, 0.0]
 
 
 def test_silent_robots_are_gone_and_return_when_they_report(make_allocator) -> None:
     alloc = make_allocator("caita", 2, demand=(10.0, 0.0, 0.0), gone_after=100)
-    centre = centre_for(alloc)
+    information_centre = centre_for(alloc)
 
     def report(step):
         return Reports(step=step, robot_ids=np.array([1]), task=np.array([0], np.int8),
                        state=np.array([State.CORE_WORKER], np.int8), potential=np.zeros((1, 3), np.int16),
                        work=np.zeros((1, 3), np.uint32), carrying=np.array([True]))
 
-    centre.handle(report(10))
-    assert centre.view(11).supply[0] == 1
-    assert centre.view(111).supply[0] == 0 and centre.view(111).gone[1]
-    centre.handle(report(500))
-    assert centre.view(501).supply[0] == 1 and not centre.view(501).gone[1]
+    information_centre.handle(report(10))
+    assert information_centre.view(11).supply[0] == 1
+    assert information_centre.view(111).supply[0] == 0 and information_centre.view(111).gone[1]
+    information_centre.handle(report(500))
+    assert information_centre.view(501).supply[0] == 1 and not information_centre.view(501).gone[1]
 
 
 def test_the_order_of_one_steps_reports_does_not_change_the_answers(make_allocator) -> None:
     def answers(order):
         alloc = make_allocator("caita", 6, demand=(3.0, 2.0, 1.0))
-        centre = centre_for(alloc)
+        information_centre = centre_for(alloc)
         out = {}
         for step in range(1, 8):
             for robot in order:
                 r = Reports(step=step, robot_ids=np.array([robot]), task=np.array([-1], np.int8),
                             state=np.array([State.RESTING], np.int8), potential=np.full((1, 3), 2, np.int16),
                             work=np.zeros((1, 3), np.uint32), carrying=np.array([False]))
-                reply = centre.handle(r)
+                reply = information_centre.handle(r)
                 out[(step, robot)] = (int(reply.task[0]), int(reply.state[0]))
         return out
 

@@ -19,7 +19,7 @@ from aita_sim.recording.bag import BagWriter
 
 def synthetic_bag(path: Path) -> Path:
     """Three steps, two robots, numbers chosen so every metric is easy by hand."""
-    topics = graph.recorded_topics(2, caita=False)
+    topics = graph.recorded_topics(2, uses_nest=False)
     with BagWriter(path, topics) as bag:
         demand = [[10.0, 0.0, 0.0], [9.0, 1.0, 0.0], [8.0, 1.0, 1.0]]
         supply = [[0, 0, 0], [1, 1, 0], [2, 0, 1]]

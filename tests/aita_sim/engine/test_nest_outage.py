@@ -19,7 +19,7 @@ def trace(exp, steps: int) -> tuple[np.ndarray, np.ndarray, list[int]]:
         sim.step()
         tasks.append(sim.world.state.task.copy())
         states.append(sim.world.state.state.copy())
-        known.append(int((sim.centre.last_report >= 0).sum()) if sim.centre is not None else -1)
+        known.append(int((sim.information_centre.last_report >= 0).sum()) if sim.information_centre is not None else -1)
     return np.array(tasks), np.array(states), known
 
 

@@ -119,7 +119,7 @@ def test_the_recorder_finalises_its_bag_on_sigterm(tmp_path: Path, experiment) -
     config = tmp_path / "config.yaml"
     exp = experiment("run.robots=3")
     config.write_text(yaml.safe_dump(dict(exp.raw)))
-    recorder = subprocess.Popen([sys.executable, "-m", "aita_tools.recorder", "--config", str(config),
+    recorder = subprocess.Popen([sys.executable, "-m", "aita_tools.recorder_node", "--config", str(config),
                                  "--bag", str(tmp_path / "bag")], stderr=subprocess.PIPE)
     rclpy.init()
     node = rclpy.create_node("fake_world")
@@ -345,7 +345,7 @@ def test_a_bag_cut_by_sigkill_is_recovered(tmp_path: Path, experiment) -> None:
     config = tmp_path / "config.yaml"
     config.write_text(yaml.safe_dump(dict(experiment("run.robots=2").raw)))
     bag = tmp_path / "bag"
-    recorder = subprocess.Popen([sys.executable, "-m", "aita_tools.recorder", "--config", str(config),
+    recorder = subprocess.Popen([sys.executable, "-m", "aita_tools.recorder_node", "--config", str(config),
                                  "--bag", str(bag)], stderr=subprocess.PIPE)
     rclpy.init()
     node = rclpy.create_node("fake_world_big")
@@ -375,6 +375,6 @@ def test_a_bag_cut_by_sigkill_is_recovered(tmp_path: Path, experiment) -> None:
     with AnyReader([tmp_path / "bag-recovered"]) as reader:
         steps = [reader.deserialize(raw, c.msgtype).step for c, _, raw in reader.messages()]
     assert len(steps) >= 60 and steps == sorted(steps) and steps[0] == 0
-    from aita_tools.launcher import clean_shm
+    from aita_tools.shm import clean_shm
 
     clean_shm(before)  # the killed recorder's shared memory

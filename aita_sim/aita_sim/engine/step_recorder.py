@@ -24,8 +24,8 @@ class StepRecorder:
     def __init__(self, path: Path, exp: Experiment) -> None:
         self.exp = exp
         self.dt = exp.run.dt
-        self.caita = uses_nest(exp.run.allocator)
-        self.bag = BagWriter(path, topics.recorded_topics(exp.run.robots, self.caita))
+        self.uses_nest = uses_nest(exp.run.allocator)
+        self.bag = BagWriter(path, topics.recorded_topics(exp.run.robots, self.uses_nest))
 
     def __enter__(self) -> StepRecorder:
         self.bag.__enter__()

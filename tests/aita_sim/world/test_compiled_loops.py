@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from aita_sim.world import kernels
+from aita_sim.world import cells, geometry
 from aita_sim.world.arena import Arena
 from aita_sim.world.spatial import close_pairs as numpy_close_pairs
 
@@ -19,7 +19,7 @@ def pairs(i: np.ndarray, j: np.ndarray) -> set[tuple[int, int]]:
 def test_close_pairs_match_the_numpy_search_on_both_paths(n: int) -> None:
     points = np.random.default_rng(n).uniform(-5, 5, (n, 2))
     members = np.arange(n)
-    i, j, d = kernels.close_pairs(points, members, 0.3, 5.0, 5.0)
+    i, j, d = cells.close_pairs(points, members, 0.3, 5.0, 5.0)
     ri, rj, _ = numpy_close_pairs(points, 0.3)
     assert pairs(i, j) == pairs(ri, rj)
     np.testing.assert_allclose(d, np.sqrt(((points[i] - points[j]) ** 2).sum(-1)))
@@ -31,7 +31,7 @@ def test_close_pairs_of_a_subset_only_pair_members(n: int, radius: float, seed: 
     rng = np.random.default_rng(seed)
     points = rng.uniform(-3, 3, (n, 2))
     members = np.flatnonzero(rng.random(n) < 0.7)
-    i, j, _ = kernels.close_pairs(points, members, radius, 3.0, 3.0)
+    i, j, _ = cells.close_pairs(points, members, radius, 3.0, 3.0)
     ri, rj, _ = numpy_close_pairs(points[members], radius)
     assert pairs(i, j) == pairs(members[ri], members[rj])
 
@@ -43,5 +43,5 @@ def test_areas_match_the_arena(experiment) -> None:
     for code in (1, 2, 3):
         x0, y0, x1, y1 = arena.areas[code]
         expected[(points[:, 0] >= x0) & (points[:, 0] <= x1) & (points[:, 1] >= y0) & (points[:, 1] <= y1)] = code
-    assert (kernels.areas_of(points, arena.areas) == expected).all()
+    assert (geometry.areas_of(points, arena.areas) == expected).all()
     assert set(np.unique(expected)) == {0, 1, 2, 3}

@@ -1,0 +1,90 @@
+"""Resources, compiled: picking the nearest free resource of a task's stage, carrying it,
+and dropping it in the next area, which moves it one stage on and counts the work."""
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from aita_allocators.core.random import Stream, uniform_at
+from aita_sim.world import draws
+from aita_sim.world.arena import DUMP, FORAGE, TRANSIT, WASTE
+from aita_sim.world.cells import cell_list
+from aita_sim.world.geometry import Box, area_at, point_in
+
+# Resource stages, as in aita_msgs/WorldSnapshot. A task picks the stage equal to its index.
+RAW, DUMPED, IN_TRANSIT, PROCESSED = 0, 1, 2, 3
+# Per task (forage, process, clean): the area searched and the area dropped in; per stage
+# of a carried resource, the area it is dropped in.
+SEARCH_AREA = np.array([FORAGE, DUMP, TRANSIT], np.int64)
+DROP_AREA = np.array([DUMP, TRANSIT, WASTE], np.int64)
+WORLD_STREAM = int(Stream.WORLD)
+DROP_POINT = draws.DROP_POINT
+
+
+@nb.njit(cache=True)
+def drop(live: np.ndarray, carrying: np.ndarray, pos: np.ndarray, waypoint: np.ndarray, work: np.ndarray,
+         res_pos: np.ndarray, res_stage: np.ndarray, res_carrier: np.ndarray, reached_m: float,
+         areas: np.ndarray) -> None:
+    """A carrier at its drop point, inside the right area, puts its resource down: the
+    resource moves one stage on and the robot's work counter of that stage's task grows."""
+    for i in range(pos.shape[0]):
+        res = carrying[i]
+        if not live[i] or res < 0:
+            continue
+        stage = res_stage[res]
+        dx, dy = waypoint[i, 0] - pos[i, 0], waypoint[i, 1] - pos[i, 1]
+        if np.sqrt(dx * dx + dy * dy) < reached_m and area_at(pos[i, 0], pos[i, 1], areas) == DROP_AREA[stage]:
+            res_stage[res] = stage + 1
+            res_pos[res, 0], res_pos[res, 1] = pos[i, 0], pos[i, 1]
+            res_carrier[res] = -1
+            carrying[i] = -1
+            work[i, stage] += 1
+
+
+@nb.njit(cache=True)
+def pick(k: int, seed_key: np.uint64, box: Box, pickup_radius: float, radius: float, live: np.ndarray,
+         carrying: np.ndarray, activity: np.ndarray, leaving: np.ndarray, pos: np.ndarray, waypoint: np.ndarray,
+         waypoint_step: np.ndarray, res_pos: np.ndarray, res_stage: np.ndarray, res_carrier: np.ndarray,
+         forage_point: np.ndarray, forage_step: np.ndarray) -> None:
+    """A searching robot picks the nearest free resource of its task's stage within reach
+    (lower robot ids first when two want the same one) and draws a drop point for it."""
+    free = np.flatnonzero((res_carrier < 0) & (res_stage < PROCESSED))
+    if free.shape[0] == 0:
+        return
+    half_w, half_h = box.half_w, box.half_h
+    head, nxt, _, nx, ny, cell = cell_list(res_pos, free, pickup_radius, half_w, half_h)
+    r2 = pickup_radius * pickup_radius
+    for i in range(pos.shape[0]):
+        if not live[i] or carrying[i] >= 0 or activity[i] < 0 or leaving[i]:
+            continue
+        want = activity[i]  # the stage a task picks equals the task's index
+        cx = min(max(int((pos[i, 0] + half_w) / cell), 0), nx - 1)
+        cy = min(max(int((pos[i, 1] + half_h) / cell), 0), ny - 1)
+        best, best_d2 = -1, np.inf
+        for gx in range(max(cx - 1, 0), min(cx + 2, nx)):
+            for gy in range(max(cy - 1, 0), min(cy + 2, ny)):
+                row = head[gx * ny + gy]
+                while row >= 0:
+                    r = free[row]
+                    if res_stage[r] == want and res_carrier[r] < 0:
+                        dx, dy = res_pos[r, 0] - pos[i, 0], res_pos[r, 1] - pos[i, 1]
+                        d2 = dx * dx + dy * dy
+                        if d2 <= r2 and (d2 < best_d2 or (d2 == best_d2 and r < best)):
+                            best, best_d2 = r, d2
+                    row = nxt[row]
+        if best >= 0:
+            carrying[i] = best
+            res_carrier[best] = i
+            if res_stage[best] == RAW:
+                forage_point[i, 0], forage_point[i, 1], forage_step[i] = res_pos[best, 0], res_pos[best, 1], k
+            x, y = point_in(DROP_AREA[res_stage[best]], uniform_at(seed_key, WORLD_STREAM, i, k, 0, DROP_POINT),
+                            uniform_at(seed_key, WORLD_STREAM, i, k, 1, DROP_POINT), 2 * radius, box)
+            waypoint[i, 0], waypoint[i, 1], waypoint_step[i] = x, y, k
+
+
+@nb.njit(cache=True)
+def carry(pos: np.ndarray, res_pos: np.ndarray, carrying: np.ndarray) -> None:
+    """Carried resources move with their carriers."""
+    for i in range(pos.shape[0]):
+        if carrying[i] >= 0:
+            res_pos[carrying[i], 0], res_pos[carrying[i], 1] = pos[i, 0], pos[i, 1]
