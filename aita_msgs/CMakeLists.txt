@@ -11,8 +11,8 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter Development NumPy)
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Assignment.msg"
   "msg/RobotStatus.msg"
-  "msg/RobotSensing.msg"
-  "msg/RadioPacket.msg"
+  "msg/WorldSensing.msg"
+  "msg/RadioDelivery.msg"
   "msg/RadioStats.msg"
   "msg/DemandSupply.msg"
   "msg/WorldSnapshot.msg"

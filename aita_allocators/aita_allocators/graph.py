@@ -4,12 +4,10 @@ profiles themselves are in :mod:`aita_allocators.ros.qos`; this module imports n
 | topic | type | from -> to | QoS |
 |---|---|---|---|
 | /clock | rosgraph_msgs/Clock | world -> anyone (sim time) | reliable, depth 10 |
-| /world/step | aita_msgs/WorldStep | world -> radio, nest | reliable, depth 10 |
+| /world/sensing | aita_msgs/WorldSensing | world -> every robot (its row), radio, nest | reliable, depth 10 |
 | /world/finished | aita_msgs/WorldStep | world -> recorder | reliable + transient local, depth 1 |
-| /robot_<i>/sensing | aita_msgs/RobotSensing | world -> robot i | reliable, depth 10 |
-| /robot_<i>/assignment | aita_msgs/Assignment | robot i -> world | reliable, depth 10 |
-| /robot_<i>/status | aita_msgs/RobotStatus | robot i -> radio, recorder | reliable, depth 10 |
-| /robot_<i>/inbox | aita_msgs/RadioPacket | radio -> robot i | reliable, depth 10 |
+| /robot_<i>/status | aita_msgs/RobotStatus | robot i -> world, radio, recorder | reliable, depth 100 |
+| /radio/delivery | aita_msgs/RadioDelivery | radio -> every robot (its packet) | reliable, depth 10 |
 | /radio/stats | aita_msgs/RadioStats | radio, nest -> recorder | reliable, depth 100 |
 | /world/demand_supply | aita_msgs/DemandSupply | world -> recorder | reliable, depth 10 |
 | /world/snapshot | aita_msgs/WorldSnapshot | world -> recorder, viewers | reliable + transient local, depth 1 |
@@ -18,6 +16,11 @@ profiles themselves are in :mod:`aita_allocators.ros.qos`; this module imports n
 | /world/markers | visualization_msgs/MarkerArray | world -> RViz, Foxglove | best effort, depth 1 |
 | /nest/report (service) | aita_msgs/srv/Report | robots -> nest | services default |
 | /nest/ready | std_msgs/UInt32 (the nest's PID) | nest -> world | reliable + transient local, depth 1 |
+
+Per step the data plane moves one sensing message, one status per robot and one radio
+delivery: a robot's assignment travels in its status, and the world's and the radio's
+per-robot messages are batched (each robot reads its own row). The robots one process hosts
+share one subscription to each batched topic.
 
 Why reliable where the radio models loss: loss, range and capacity are applied by the radio
 node with seeded draws; the transport itself must not lose a packet on top, or runs stop
@@ -28,7 +31,8 @@ gets the latest one.
 from __future__ import annotations
 
 CLOCK = "/clock"
-WORLD_STEP = "/world/step"
+SENSING = "/world/sensing"
+DELIVERY = "/radio/delivery"
 # The world announces its last step here; the recorder closes the bag once that step is in.
 FINISHED = "/world/finished"
 SNAPSHOT = "/world/snapshot"
@@ -59,24 +63,9 @@ def node_name(robot: int) -> str:
     return f"robot_{robot}"
 
 
-def sensing_topic(robot: int) -> str:
-    """World -> robot: what the robot senses this step."""
-    return f"{robot_namespace(robot)}/sensing"
-
-
-def assignment_topic(robot: int) -> str:
-    """Robot -> world: the robot's task and state for this step."""
-    return f"{robot_namespace(robot)}/assignment"
-
-
 def status_topic(robot: int) -> str:
-    """Robot -> radio: the robot's broadcast."""
+    """Robot -> world, radio, recorder: the robot's assignment and broadcast."""
     return f"{robot_namespace(robot)}/status"
-
-
-def inbox_topic(robot: int) -> str:
-    """Radio -> robot: the packet (or none) the robot received."""
-    return f"{robot_namespace(robot)}/inbox"
 
 
 def recorded_topics(robots: int, uses_nest: bool) -> dict[str, str]:
@@ -88,3 +77,11 @@ def recorded_topics(robots: int, uses_nest: bool) -> dict[str, str]:
     for robot in range(robots):
         topics[status_topic(robot)] = STATUS_TYPE
     return topics
+
+
+def robot_groups(robots: int, per_process: int, alone: tuple[int, ...] = ()) -> list[list[int]]:
+    """The robots each robot process hosts: every robot in ``alone`` (those the fault
+    schedule kills) in a process of its own, the others ``per_process`` at a time."""
+    single = sorted(set(alone))
+    others = [r for r in range(robots) if r not in single]
+    return [[r] for r in single] + [others[i:i + per_process] for i in range(0, len(others), per_process)]

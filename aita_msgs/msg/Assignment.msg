@@ -1,5 +1,6 @@
-# A robot's task and AITA state after its allocator ran for one step.
-# Published by each robot node to the world; the world executes it next step.
+# A robot's task and AITA state after its allocator ran for one step. Its constants (tasks
+# and AITA states) are shared by every message of this package; in the node set a robot's
+# assignment travels inside its RobotStatus, and this message is `aita smoke`'s reply.
 
 # Task indices, shared by every message of this package.
 int8 NO_TASK = -1

@@ -1,15 +1,23 @@
-# What a robot broadcasts over the radio every step: its own status, its belief of
-# the demand, and what it remembers of the other robots (DAITA gossip).
+# A robot's one message per step: what it does (its assignment, which the world executes)
+# and what it broadcasts over the radio (its status, its belief of the demand, and what it
+# remembers of the other robots: DAITA gossip). The world, the radio and the recorder read it.
 # Work counters are cumulative, never deltas, so merging a packet twice counts nothing twice.
+#
+# step, robot_id and live come first and stay first: the recorder reads them from the CDR
+# bytes without deserialising (offsets 4, 8 and 10).
 
-# Simulation step the status refers to.
+# Simulation step the status refers to (the step of the sensing it was computed from).
 uint32 step
 # Sender's robot id.
 uint16 robot_id
+# True if the robot was in the arena and answering this step (only live robots broadcast).
+bool live
 # Sender's current task (Assignment.NO_TASK when none).
 int8 task
 # Sender's AITA state (Assignment constants).
 uint8 state
+# True if the robot wants to walk home to report to the nest (CAITA).
+bool go_home
 # Sender's true pose in the arena (metres, radians), used by the radio for range.
 geometry_msgs/Pose2D pose
 # True while the sender carries a resource (it will not change task).

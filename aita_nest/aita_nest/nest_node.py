@@ -21,7 +21,7 @@ from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import convert, qos
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.validate import Rejections, report_problem
-from aita_msgs.msg import DemandSupply, RadioStats, WorldStep
+from aita_msgs.msg import DemandSupply, RadioStats, WorldSensing
 from aita_msgs.srv import Report
 from aita_sim.config import load_experiment_file
 from aita_sim.nest import exchange
@@ -57,12 +57,12 @@ class NestNode(Node):
         # The recorder takes the nest's view only under CAITA.
         viewed = self.view_pub.get_subscription_count() >= 1 or not self.clients_needed
         if self.step_sub is None and self.stats_pub.get_subscription_count() >= 1 and viewed:
-            self.step_sub = self.create_subscription(WorldStep, graph.WORLD_STEP, self._on_step, qos.COUNTERS)
+            self.step_sub = self.create_subscription(WorldSensing, graph.SENSING, self._on_step, qos.LOCKSTEP)
         if self.step_sub is not None and self.count_clients(graph.REPORT_SERVICE) >= self.clients_needed:
             self.ready_pub.publish(UInt32(data=os.getpid()))
             self._timer.cancel()
 
-    def _on_step(self, msg: WorldStep) -> None:
+    def _on_step(self, msg: WorldSensing) -> None:
         step = int(msg.step)
         if self.information_centre is not None and step % self.exp.record.status_every == 0:
             view = self.information_centre.view(step)

@@ -8,17 +8,18 @@ from rclpy.serialization import deserialize_message, serialize_message
 from aita_msgs.msg import (
     Assignment,
     DemandSupply,
-    RadioPacket,
+    RadioDelivery,
     RadioStats,
-    RobotSensing,
     RobotStatus,
+    WorldSensing,
     WorldSnapshot,
 )
 from aita_msgs.srv import Report
 
 
 def _status() -> RobotStatus:
-    status = RobotStatus(step=42, robot_id=3, task=Assignment.CLEANING, state=Assignment.CORE_WORKER, carrying=True)
+    status = RobotStatus(step=42, robot_id=3, live=True, task=Assignment.CLEANING, state=Assignment.CORE_WORKER,
+                         go_home=True, carrying=True)
     status.pose.x, status.pose.y, status.pose.theta = 1.5, -2.0, 0.25
     status.work_done = [5, 4, 3]
     status.demand_belief = [50.0, 1.0, 0.5]
@@ -36,7 +37,7 @@ def test_task_and_state_constants_match_the_vocabulary() -> None:
     states = [Assignment.RESTING, Assignment.FIRST_RESERVE, Assignment.SECOND_RESERVE,
               Assignment.TEMP_WORKER, Assignment.CORE_WORKER]
     assert states == [0, 1, 2, 3, 4]
-    assert RobotSensing.AREA_DUMP != RobotSensing.AREA_TRANSIT != RobotSensing.AREA_WASTE
+    assert WorldSensing.AREA_DUMP != WorldSensing.AREA_TRANSIT != WorldSensing.AREA_WASTE
     assert WorldSnapshot.STAGE_PROCESSED == 3
 
 
@@ -48,10 +49,27 @@ def test_robot_status_round_trips() -> None:
     assert list(back.known_work) == [1, 2, 3, 4, 5, 6]
 
 
-def test_radio_packet_nests_a_status() -> None:
-    packet = RadioPacket(step=42, receiver_id=9, delivered=True, status=_status())
-    back = deserialize_message(serialize_message(packet), RadioPacket)
-    assert back.status.robot_id == 3 and back.receiver_id == 9 and back.delivered
+def test_radio_delivery_nests_each_broadcast_once() -> None:
+    delivery = RadioDelivery(step=42, packet=[0, -1, 0], statuses=[_status()])
+    back = deserialize_message(serialize_message(delivery), RadioDelivery)
+    assert list(back.packet) == [0, -1, 0] and back.statuses[0] == _status()
+
+
+def test_the_recorder_finds_step_robot_and_live_at_fixed_offsets() -> None:
+    """The recorder reads these three fields from the CDR bytes without deserialising."""
+    import struct
+
+    data = serialize_message(_status())
+    assert struct.unpack_from("<IH?", data, 4) == (42, 3, True)
+
+
+def test_world_sensing_has_a_row_per_robot() -> None:
+    n = 5
+    sensing = WorldSensing(step=9, nest_down=True, live=[True] * n, carrying=[False, True, False, False, False],
+                           area=[0, 1, 2, 3, 0], x=[0.5] * n, y=[-1.0] * n, theta=[0.1] * n,
+                           work_done=list(range(3 * n)))
+    back = deserialize_message(serialize_message(sensing), WorldSensing)
+    assert back.carrying[1] and list(back.area) == [0, 1, 2, 3, 0] and list(back.work_done[3:6]) == [3, 4, 5]
 
 
 def test_world_snapshot_carries_flat_arrays() -> None:
@@ -78,7 +96,6 @@ def test_world_snapshot_carries_flat_arrays() -> None:
 
 @pytest.mark.parametrize("message", [
     Assignment(step=1, robot_id=2, task=Assignment.FORAGING, state=Assignment.TEMP_WORKER, go_home=True),
-    RobotSensing(step=3, robot_id=1, carrying=True, area=RobotSensing.AREA_DUMP, visible_resources=4, active=True),
     RadioStats(step=5, sent=39, lost=12, out_of_range=0, dropped_capacity=26, delivered=1),
     DemandSupply(step=5, demand=[50.0, 3.0, 1.0], supply=[20, 3, 1], processed=17),
 ])

@@ -19,6 +19,7 @@ from typing import Any
 
 import yaml
 
+from aita_allocators import graph
 from aita_allocators.ros import dds
 from aita_sim.ros import control
 from aita_tools.errors import UserError
@@ -90,15 +91,11 @@ def start(exp: Any, out: Path) -> NodeSet:
     if available()[exp.run.allocator].broadcasts:
         nodes.launch("radio", "aita_sim.ros.radio_node")
     # Robots scheduled to fail get a process of their own, so killing it kills only them.
-    doomed = sorted(set(exp.world.faults.fail_robots)) if exp.world.faults.fail_at is not None else []
-    for robot in doomed:
-        nodes.launch(f"robot_{robot}", "aita_allocators.ros.robot_node", "--robots", str(robot))
-    others = [r for r in range(exp.run.robots) if r not in doomed]
-    group = exp.ros.robots_per_process
-    for start_at in range(0, len(others), group):
-        ids = others[start_at:start_at + group]
-        nodes.launch(f"robots_{ids[0]}-{ids[-1]}", "aita_allocators.ros.robot_node", "--robots",
-                     ",".join(str(r) for r in ids))
+    faults = exp.world.faults
+    doomed = faults.fail_robots if faults.fail_at is not None else ()
+    for ids in graph.robot_groups(exp.run.robots, exp.ros.robots_per_process, doomed):
+        name = f"robot_{ids[0]}" if ids[0] in doomed else f"robots_{ids[0]}-{ids[-1]}"
+        nodes.launch(name, "aita_allocators.ros.robot_node", "--robots", ",".join(str(r) for r in ids))
     nodes.launch("world", "aita_sim.ros.world_node")
     return nodes
 

@@ -24,6 +24,8 @@ from aita_sim.config import load_experiment_file
 from aita_sim.recording.bag import BagWriter
 
 _STEP = struct.Struct("<I")  # `step` is the first field of every aita_msgs message recorded
+# RobotStatus: step (uint32) at 4, robot_id (uint16) at 8, live (bool) at 10.
+_LIVE_OFFSET = 10
 
 
 def step_of(data: bytes) -> int:
@@ -90,7 +92,9 @@ class RecorderNode(Node):
                 self.rejected.drop(topic, "message too short")
                 return
             step = step_of(data)
-            if is_status and step % self.status_every:
+            if is_status and (step % self.status_every or not data[_LIVE_OFFSET]):
+                # Statuses are recorded at the decimation, and only those of robots in the arena
+                # (the others carry their last assignment, not a broadcast).
                 return
             if is_status:
                 # Robots' broadcasts are the one thing anyone may publish: check what is recorded.

@@ -1,25 +1,26 @@
 """Conversions between the core's arrays and aita_msgs messages, for every node.
 
-The core works on batches; a ROS robot node is a batch of one. These functions keep the
-two engines' data identical: what a robot broadcasts in-process is exactly what its
-``RobotStatus`` carries over DDS.
+The core works on batches; a ROS robot node is a batch of one, reading its own row of the
+world's sensing and of the radio's delivery. These functions keep the two engines' data
+identical: what a robot broadcasts in-process is exactly what its ``RobotStatus`` carries.
 """
 from __future__ import annotations
 
 import array
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from aita_allocators.algorithms.information_centre import Reports
 from aita_allocators.core.interface import Decision, Inbox, NestReply, Observation, Packets
-from aita_msgs.msg import Assignment, RadioPacket, RobotSensing, RobotStatus
+from aita_msgs.msg import RobotStatus, WorldSensing
 from aita_msgs.srv import Report
 
 DATA_SLOTS = 4  # RobotStatus.allocator_data is float64[4]
 
 
-def _sequence(code: str, values: np.ndarray, dtype: type) -> array.array:
+def sequence(code: str, values: np.ndarray, dtype: type) -> array.array:
     """An unbounded sequence field from an array in one copy (the generated setters take
     array.array as is, but check a numpy array element by element in Python)."""
     out = array.array(code)
@@ -27,12 +28,33 @@ def _sequence(code: str, values: np.ndarray, dtype: type) -> array.array:
     return out
 
 
+@dataclass(frozen=True)
+class Sensed:
+    """One robot's row of a step's :class:`WorldSensing`."""
+
+    step: int
+    robot: int
+    live: bool
+    carrying: bool
+    area: int
+    pose: tuple[float, float, float]
+    work: np.ndarray  # uint32 [3]
+    nest_down: bool
+
+
+def sensed(msg: WorldSensing, robot: int) -> Sensed:
+    """Robot ``robot``'s row of the world's sensing."""
+    return Sensed(step=int(msg.step), robot=robot, live=bool(msg.live[robot]), carrying=bool(msg.carrying[robot]),
+                  area=int(msg.area[robot]), pose=(float(msg.x[robot]), float(msg.y[robot]), float(msg.theta[robot])),
+                  work=np.asarray(msg.work_done[3 * robot:3 * robot + 3], np.uint32), nest_down=bool(msg.nest_down))
+
+
 def status(step: int, row: int, packets: Packets, decision: Decision, pose: np.ndarray, carrying: bool,
-           work: np.ndarray) -> RobotStatus:
-    """Robot ``packets.sender[row]``'s broadcast: its status, belief and gossip table."""
-    robot = int(packets.sender[row]) if len(packets) else int(row)
-    msg = RobotStatus(step=step, robot_id=robot, task=int(decision.task[row]), state=int(decision.state[row]),
-                      carrying=bool(carrying))
+           work: np.ndarray, robot: int, live: bool = True) -> RobotStatus:
+    """Robot ``robot``'s one message of a step: its assignment (row ``row`` of the decision)
+    and its broadcast (row ``row`` of the packets: status, belief and gossip table)."""
+    msg = RobotStatus(step=step, robot_id=robot, live=live, task=int(decision.task[row]),
+                      state=int(decision.state[row]), go_home=bool(decision.go_home[row]), carrying=bool(carrying))
     msg.pose.x, msg.pose.y = float(pose[0]), float(pose[1])
     msg.pose.theta = float(pose[2]) if pose.shape[0] > 2 else 0.0
     msg.work_done = np.asarray(work, np.uint32)
@@ -40,11 +62,11 @@ def status(step: int, row: int, packets: Packets, decision: Decision, pose: np.n
     msg.demand_belief = np.asarray(decision.demand_belief[row], np.float64)
     if len(packets):
         known = np.flatnonzero(packets.heard[row] >= 0)
-        msg.known_ids = _sequence("H", known, np.uint16)
-        msg.known_tasks = _sequence("b", packets.task[row, known], np.int8)
-        msg.known_states = _sequence("B", packets.state[row, known], np.uint8)
-        msg.known_work = _sequence("I", packets.work[row, known].ravel(), np.uint32)
-        msg.known_heard_step = _sequence("I", packets.heard[row, known], np.uint32)
+        msg.known_ids = sequence("H", known, np.uint16)
+        msg.known_tasks = sequence("b", packets.task[row, known], np.int8)
+        msg.known_states = sequence("B", packets.state[row, known], np.uint8)
+        msg.known_work = sequence("I", packets.work[row, known].ravel(), np.uint32)
+        msg.known_heard_step = sequence("I", packets.heard[row, known], np.uint32)
         data = np.zeros(DATA_SLOTS)
         data[: packets.data.shape[1]] = packets.data[row]
         msg.allocator_data = data
@@ -69,12 +91,12 @@ def packets_from_statuses(statuses: list[RobotStatus], roster: int, data_width: 
     return packets
 
 
-def observation(sensing: RobotSensing, inbox: RadioPacket | None, reply: Report.Response | None, roster: int,
+def observation(seen: Sensed, packet: RobotStatus | None, reply: Report.Response | None, roster: int,
                 data_width: int) -> Observation:
     """One robot's observation of a step, as a batch of one."""
-    ids = np.array([sensing.robot_id], np.int64)
-    if inbox is not None and inbox.delivered:
-        box = Inbox(packet=np.array([0]), packets=packets_from_statuses([inbox.status], roster, data_width))
+    ids = np.array([seen.robot], np.int64)
+    if packet is not None:
+        box = Inbox(packet=np.array([0]), packets=packets_from_statuses([packet], roster, data_width))
     else:
         box = Inbox.nothing(1, roster, data_width)
     nest = NestReply.nothing(1)
@@ -82,24 +104,17 @@ def observation(sensing: RobotSensing, inbox: RadioPacket | None, reply: Report.
         nest.delivered[0] = True
         nest.task[0], nest.state[0] = reply.task, reply.state
         nest.potential[0] = np.asarray(reply.potentials, np.int16)
-    return Observation(step=int(sensing.step), robot_ids=ids, carrying=np.array([bool(sensing.carrying)]),
-                       in_dump=np.array([sensing.area == RobotSensing.AREA_DUMP]),
-                       work_done=np.asarray(sensing.work_done, np.uint32)[None, :], inbox=box, reply=nest,
-                       active=np.array([bool(sensing.active)]))
+    return Observation(step=seen.step, robot_ids=ids, carrying=np.array([seen.carrying]),
+                       in_dump=np.array([seen.area == WorldSensing.AREA_DUMP]), work_done=seen.work[None, :],
+                       inbox=box, reply=nest, active=np.array([seen.live]))
 
 
-def assignment(step: int, robot: int, decision: Decision) -> Assignment:
-    """A robot's decision as the world executes it."""
-    return Assignment(step=step, robot_id=robot, task=int(decision.task[0]), state=int(decision.state[0]),
-                      go_home=bool(decision.go_home[0]))
-
-
-def report_request(step: int, robot: int, decision: Decision, sensing: RobotSensing) -> Report.Request:
+def report_request(step: int, robot: int, decision: Decision, seen: Sensed) -> Report.Request:
     """A CAITA report from a robot's decision and sensing."""
     request = Report.Request(step=step, robot_id=robot, task=int(decision.task[0]), state=int(decision.state[0]),
-                             carrying=bool(sensing.carrying))
+                             carrying=seen.carrying)
     request.potentials = np.asarray(decision.potential[0], np.uint8)
-    request.work_done = np.asarray(sensing.work_done, np.uint32)
+    request.work_done = np.asarray(seen.work, np.uint32)
     return request
 
 

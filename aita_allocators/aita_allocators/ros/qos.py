@@ -4,6 +4,10 @@ from __future__ import annotations
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 STATE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+# The lock step's topics (sensing, statuses, the radio's delivery): a history deep enough that
+# a flood on the topic from anyone (a topic without keys shares one history among all its
+# writers) cannot evict the step's sample before the callback takes it.
+LOCKSTEP = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 COUNTERS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 VIEWER = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)

@@ -49,7 +49,8 @@ def status_problem(msg: Any, roster: int, step: int | None = None) -> str | None
 
 
 def assignment_problem(msg: Any, roster: int, step: int) -> str | None:
-    """An Assignment for the world: the robot exists, the step is the current one."""
+    """The assignment a RobotStatus carries, for the world: the robot exists, the step is the
+    current one, task and state in range."""
     if not 0 <= msg.robot_id < roster:
         return f"robot_id {msg.robot_id} not in the roster"
     if msg.step != step:
@@ -72,21 +73,33 @@ def report_problem(request: Any, roster: int, latest_step: int) -> str | None:
     return None
 
 
-def sensing_problem(msg: Any, robot: int) -> str | None:
-    """The world's sensing for a robot: addressed to it, finite pose."""
-    if msg.robot_id != robot:
-        return f"addressed to robot {msg.robot_id}"
-    if not _finite(msg.pose.x, msg.pose.y, msg.pose.theta):
+def sensing_problem(msg: Any, roster: int) -> str | None:
+    """The world's sensing of a step: one row per robot of the roster, finite poses, areas
+    and work of the right shape."""
+    rows = (msg.live, msg.carrying, msg.area, msg.x, msg.y, msg.theta)
+    if any(len(r) != roster for r in rows) or len(msg.work_done) != 3 * roster:
+        return "arrays of the wrong length for the roster"
+    if not all(math.isfinite(v) for r in (msg.x, msg.y, msg.theta) for v in r):
         return "pose not finite"
+    if roster and max(msg.area) > 3:
+        return "area code out of range"
     return None
 
 
-def inbox_problem(msg: Any, robot: int, roster: int) -> str | None:
-    """A radio packet for a robot: addressed to it, a valid status inside."""
-    if msg.receiver_id != robot:
-        return f"addressed to robot {msg.receiver_id}"
-    if msg.delivered:
-        return status_problem(msg.status, roster)
+def delivery_problem(msg: Any, roster: int) -> str | None:
+    """The radio's delivery of a step: one entry per receiver pointing at a delivered
+    broadcast (or -1), each broadcast valid and from a different sender."""
+    if len(msg.packet) != roster:
+        return "packet array of the wrong length for the roster"
+    count = len(msg.statuses)
+    if any(not -1 <= int(p) < count for p in msg.packet):
+        return "packet index outside the delivered broadcasts"
+    if len({int(s.robot_id) for s in msg.statuses}) != count:
+        return "a sender delivered twice"
+    for status in msg.statuses:
+        problem = status_problem(status, roster)
+        if problem is not None:
+            return f"broadcast of robot {status.robot_id}: {problem}"
     return None
 
 

@@ -58,8 +58,7 @@ class StepRecorder:
         for robot in np.flatnonzero(talking):
             pose = np.array([s.pos[robot, 0], s.pos[robot, 1], s.heading[robot]])
             msg = convert.status(step, int(robot), packets, decision, pose, bool(s.carrying[robot] >= 0),
-                                  s.work[robot])
-            msg.robot_id = int(robot)
+                                  s.work[robot], int(robot))
             self._write(topics.status_topic(int(robot)), step, msg)
 
     def nest(self, step: int, demand: np.ndarray, supply: np.ndarray) -> None:

@@ -1,10 +1,11 @@
-"""``radio``: the noise/range filter between the robots' broadcasts and their inboxes.
+"""``radio``: the noise/range filter between the robots' broadcasts and what each receives.
 
 It hears each robot's status once per step (N messages, not N squared), and when it has the
 step's broadcasts of every live robot it runs the same :class:`~aita_sim.radio.Medium` as
 the in-process engine (loss, range from the world's true positions, one packet per
-receiver) and publishes one RadioPacket to every robot's inbox (``delivered`` false when
-nothing got through), plus the step's counts on /radio/stats.
+receiver) and publishes one RadioDelivery for the whole swarm (per receiver the index of the
+broadcast it kept, or -1; each delivered broadcast once), plus the step's counts on
+/radio/stats.
 """
 from __future__ import annotations
 
@@ -18,16 +19,17 @@ from rclpy.node import Node
 from aita_allocators import graph
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import qos
+from aita_allocators.ros.convert import sequence
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.validate import Rejections, status_problem
-from aita_msgs.msg import RadioPacket, RadioStats, RobotStatus, WorldStep
+from aita_msgs.msg import RadioDelivery, RadioStats, RobotStatus, WorldSensing
 from aita_sim.config import load_experiment_file
 from aita_sim.radio import Medium
 from aita_sim.recording import messages
 
 
 class RadioNode(Node):
-    """Broadcasts in, inboxes out, one step at a time."""
+    """Broadcasts in, one delivery out, one step at a time."""
 
     def __init__(self, config_file: str) -> None:
         super().__init__("radio")
@@ -36,12 +38,15 @@ class RadioNode(Node):
         self.exp = exp
         self.n = exp.run.robots
         self.medium = Medium(exp.radio, CounterRandom(exp.run.seed))
-        self.steps: dict[int, WorldStep] = {}
+        self.steps: dict[int, WorldSensing] = {}
         self.statuses: dict[int, dict[int, RobotStatus]] = {}
-        self.inbox_pubs = [self.create_publisher(RadioPacket, graph.inbox_topic(i), qos.STATE) for i in range(self.n)]
+        self.delivery_pub = self.create_publisher(RadioDelivery, graph.DELIVERY, qos.LOCKSTEP)
         self.stats_pub = self.create_publisher(RadioStats, graph.RADIO_STATS, qos.COUNTERS)
+        faults = exp.world.faults
+        self.groups = len(graph.robot_groups(self.n, exp.ros.robots_per_process,
+                                             faults.fail_robots if faults.fail_at is not None else ()))
         for i in range(self.n):
-            self.create_subscription(RobotStatus, graph.status_topic(i), self._on_status, qos.COUNTERS)
+            self.create_subscription(RobotStatus, graph.status_topic(i), self._status_callback(i), qos.LOCKSTEP)
         self.step_sub: Any = None
         self.first_seen: dict[int, float] = {}
         self.rejected = Rejections(self.get_logger())
@@ -50,23 +55,34 @@ class RadioNode(Node):
 
     def _tick(self) -> None:
         if self.step_sub is None:
-            # Listen to the world only once the recorder hears our counts and every robot its inbox.
-            if self.stats_pub.get_subscription_count() >= 1 and all(
-                    p.get_subscription_count() >= 1 for p in self.inbox_pubs):
-                self.step_sub = self.create_subscription(WorldStep, graph.WORLD_STEP, self._on_step, qos.COUNTERS)
+            # Listen to the world only once the recorder hears our counts and every robot group
+            # our deliveries (the world counts our subscription before it starts).
+            heard = self.stats_pub.get_subscription_count() >= 1
+            if heard and self.delivery_pub.get_subscription_count() >= self.groups:
+                self.step_sub = self.create_subscription(WorldSensing, graph.SENSING, self._on_step, qos.LOCKSTEP)
             return
         now = time.perf_counter()
         for step, since in list(self.first_seen.items()):
             if now - since > self.exp.ros.step_timeout_s and step in self.steps:
                 self._deliver(step, timed_out=True)
 
-    def _on_step(self, msg: WorldStep) -> None:
+    def _on_step(self, msg: WorldSensing) -> None:
+        if len(msg.live) != self.n or len(msg.x) != self.n or len(msg.y) != self.n:
+            self.rejected.drop("sensing", "arrays of the wrong length")
+            return
         self.steps[int(msg.step)] = msg
         self.first_seen.setdefault(int(msg.step), time.perf_counter())
         self._try(int(msg.step))
 
-    def _on_status(self, msg: RobotStatus) -> None:
+    def _status_callback(self, robot: int) -> Any:
+        return lambda msg: self._on_status(msg, robot)
+
+    def _on_status(self, msg: RobotStatus, robot: int) -> None:
+        if not msg.live:
+            return  # a robot out of the arena answers the world, but does not broadcast
         problem = status_problem(msg, self.n)
+        if problem is None and msg.robot_id != robot:
+            problem = f"robot_id {msg.robot_id} on robot {robot}'s topic"
         if problem is None and msg.step <= self.delivered_up_to:
             problem = f"step {msg.step} already delivered"
         if problem is not None:
@@ -98,12 +114,15 @@ class RadioNode(Node):
         if timed_out:
             listening[[i for i in np.flatnonzero(live) if i not in heard]] = False
         delivery = self.medium.broadcast(step, senders, positions, listening)
-        for receiver in range(self.n):
-            row = int(delivery.packet[receiver])
-            packet = RadioPacket(step=step + 1, receiver_id=receiver, delivered=row >= 0)
-            if row >= 0:
-                packet.status = heard[int(senders[row])]
-            self.inbox_pubs[receiver].publish(packet)
+        # Each delivered broadcast once; every receiver points at the one it kept.
+        kept = sorted({int(r) for r in delivery.packet if r >= 0})
+        # index[row] = position of sender row ``row`` in the message; the extra last slot stays
+        # -1, so the receivers that got nothing (row -1) map to -1.
+        index = np.full(senders.shape[0] + 1, -1, np.int16)
+        index[kept] = np.arange(len(kept), dtype=np.int16)
+        out = RadioDelivery(step=step + 1, statuses=[heard[int(senders[r])] for r in kept])
+        out.packet = sequence("h", index[np.asarray(delivery.packet, np.int64)], np.int16)
+        self.delivery_pub.publish(out)
         self.stats_pub.publish(messages.radio_stats(step, delivery.counts))
 
 

@@ -1,8 +1,9 @@
 """``world``: owns the world model and keeps the node set in lock step.
 
-Step k: publish /clock, /world/step (who is live, where), every robot's sensing, the true
-demand and supply, and at their decimation the snapshot and the viewers' poses and markers;
-then wait for every robot's assignment of step k (a robot silent for ``ros.step_timeout_s``
+Step k: publish /clock, the swarm's sensing (one message, a row per robot: who is live,
+where, carrying what), the true demand and supply, and at their decimation the snapshot and
+the viewers' poses and markers; then wait for every robot's status of step k, which carries
+its assignment (a robot silent for ``ros.step_timeout_s``
 is marked unresponsive: it stands still and stops counting, and the run goes on; it still
 gets its sensing, and is readmitted when it answers a step in time), execute them, and go on
 with k+1. At the end
@@ -37,8 +38,8 @@ from aita_allocators.algorithms import available, uses_nest
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import qos
 from aita_allocators.ros.runtime import node_main
-from aita_allocators.ros.validate import Rejections, assignment_problem
-from aita_msgs.msg import Assignment, DemandSupply, RobotSensing, WorldSnapshot, WorldStep
+from aita_allocators.ros.validate import Rejections, assignment_problem, status_problem
+from aita_msgs.msg import DemandSupply, RobotStatus, WorldSensing, WorldSnapshot, WorldStep
 from aita_sim.config import load_experiment_file
 from aita_sim.recording import messages
 from aita_sim.ros import control
@@ -63,17 +64,18 @@ class WorldNode(Node):
         self.talks = available()[exp.run.allocator].broadcasts
         self.uses_nest = uses_nest(exp.run.allocator)
         self.clock_pub = self.create_publisher(Clock, graph.CLOCK, qos.COUNTERS)
-        self.step_pub = self.create_publisher(WorldStep, graph.WORLD_STEP, qos.COUNTERS)
+        self.sensing_pub = self.create_publisher(WorldSensing, graph.SENSING, qos.LOCKSTEP)
         self.demand_pub = self.create_publisher(DemandSupply, graph.DEMAND_SUPPLY, qos.COUNTERS)
         self.snapshot_pub = self.create_publisher(WorldSnapshot, graph.SNAPSHOT, qos.LATCHED)
         self.finished_pub = self.create_publisher(WorldStep, graph.FINISHED, qos.LATCHED)
         self.poses_pub = self.create_publisher(PoseArray, graph.POSES, qos.VIEWER)
         self.markers_pub = self.create_publisher(MarkerArray, graph.MARKERS, qos.VIEWER)
-        self.sensing_pubs = [self.create_publisher(RobotSensing, graph.sensing_topic(i), qos.STATE)
-                             for i in range(self.n)]
         for i in range(self.n):
-            self.create_subscription(Assignment, graph.assignment_topic(i), self._on_assignment, qos.STATE)
-        self.answers: dict[int, Assignment] = {}
+            self.create_subscription(RobotStatus, graph.status_topic(i), self._status_callback(i), qos.LOCKSTEP)
+        faults = exp.world.faults
+        self.groups = len(graph.robot_groups(self.n, exp.ros.robots_per_process,
+                                             faults.fail_robots if faults.fail_at is not None else ()))
+        self.answers: dict[int, RobotStatus] = {}
         self.rejected = Rejections(self.get_logger())
         self.responsive = np.ones(self.n, bool)
         self.last = {"task": self.world.state.task.copy(), "state": self.world.state.state.copy(),
@@ -99,11 +101,12 @@ class WorldNode(Node):
     # -------------------------------------------------------------------- start-up and timeouts
 
     def _graph_ready(self) -> bool:
-        ok = all(p.get_subscription_count() >= 1 for p in self.sensing_pubs)
-        ok &= all(self.count_publishers(graph.assignment_topic(i)) >= 1 for i in range(self.n))
+        # A robot creates its status publisher only once its group hears the world (and the
+        # radio), so a status publisher on every robot's topic means every robot is in.
+        ok = all(self.count_publishers(graph.status_topic(i)) >= 1 for i in range(self.n))
         for pub in (self.demand_pub, self.snapshot_pub, self.finished_pub, self.clock_pub):
             ok &= pub.get_subscription_count() >= 1
-        ok &= self.step_pub.get_subscription_count() >= int(self.talks) + int(self.uses_nest)
+        ok &= self.sensing_pub.get_subscription_count() >= self.groups + int(self.talks) + int(self.uses_nest)
         return bool(ok)
 
     def _read_control(self) -> None:
@@ -146,7 +149,7 @@ class WorldNode(Node):
             # A sample can be evicted from a reader's history (a flood on the topic, a slow
             # process): send this step's sensing again to the robots still silent.
             self.resent += 1
-            self._send_sensing([i for i in np.flatnonzero(self._expected()) if i not in self.answers])
+            self._send_sensing()
         if waited > self.exp.ros.step_timeout_s:
             silent = [i for i in np.flatnonzero(self._expected()) if i not in self.answers]
             if silent:
@@ -169,9 +172,7 @@ class WorldNode(Node):
             self.old_nest_pid = self.nest_pid
             self._tell(control.NestTransition(event=event.value, step=k))
             return
-        live = w.live
         self.clock_pub.publish(messages.clock(k, self.dt))
-        self.step_pub.publish(messages.world_step(s, live, self.dt))
         demand = self.schedule.true_demand(k, w.total_work())
         self.demand_pub.publish(messages.demand_supply(k, self.dt, demand, w.supply(), w.processed()))
         if k % self.exp.record.snapshot_every == 0:
@@ -179,35 +180,33 @@ class WorldNode(Node):
         if k % self.viewer_every == 0:
             self._publish_viewers()
         self.answers.clear()
-        self._send_sensing(np.flatnonzero(~self._broken_down()))
+        self._send_sensing()
         self.waiting_since = time.perf_counter()
         self.resent = 0
         if k % 100 == 0:
             self._tell(control.Progress(step=k, processed=w.processed()))
 
-    def _send_sensing(self, robots: Any) -> None:
+    def _send_sensing(self) -> None:
         w, s = self.world, self.world.state
-        live, areas = w.live, w.areas()
-        reachable = self.schedule.nest_reachable(s.step)
-        for i in robots:
-            msg = RobotSensing(step=s.step, robot_id=int(i), carrying=bool(s.carrying[i] >= 0), area=int(areas[i]),
-                               active=bool(live[i]))
-            msg.pose.x, msg.pose.y, msg.pose.theta = float(s.pos[i, 0]), float(s.pos[i, 1]), float(s.heading[i])
-            msg.work_done = s.work[i].astype(np.uint32)
-            msg.visible_resources = 0
-            msg.nest_down = not reachable
-            self.sensing_pubs[i].publish(msg)
+        self.sensing_pub.publish(messages.sensing(s, w.live, w.areas(), not self.schedule.nest_reachable(s.step),
+                                                  self.dt))
 
-    def _on_assignment(self, msg: Assignment) -> None:
+    def _status_callback(self, robot: int) -> Any:
+        return lambda msg: self._on_status(msg, robot)
+
+    def _on_status(self, msg: RobotStatus, robot: int) -> None:
         if not self.started or self.finished:
             return
-        problem = assignment_problem(msg, self.n, self.world.state.step)
+        # The whole status is checked (not only the assignment it carries): a malformed
+        # broadcast is no answer.
+        problem = assignment_problem(msg, self.n, self.world.state.step) or status_problem(msg, self.n)
+        if problem is None and msg.robot_id != robot:
+            problem = f"robot_id {msg.robot_id} on robot {robot}'s topic"
         if problem is not None:
-            if msg.step != self.world.state.step and 0 <= msg.robot_id < self.n:
+            if msg.step != self.world.state.step and msg.robot_id == robot:
                 return  # a late duplicate, not an attack
-            self.rejected.drop("assignment", problem)
+            self.rejected.drop("status", problem)
             return
-        robot = int(msg.robot_id)
         if not self.responsive[robot] and not self._broken_down()[robot]:
             # A robot marked unresponsive answered this step in time: it was late, not dead.
             self.responsive[robot] = True

@@ -7,7 +7,7 @@ import numpy as np
 
 from aita_allocators.core.typed_config import require, sub
 
-# Area codes, as in aita_msgs/RobotSensing.
+# Area codes, as in aita_msgs/WorldSensing.
 FORAGE, DUMP, TRANSIT, WASTE = 0, 1, 2, 3
 AREA_NAMES = ("forage", "dump", "transit", "waste")
 

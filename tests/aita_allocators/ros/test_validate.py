@@ -6,25 +6,38 @@ import math
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from aita_allocators.ros.validate import assignment_problem, inbox_problem, report_problem, status_problem
-from aita_msgs.msg import Assignment, RadioPacket, RobotStatus
+from aita_allocators.ros.validate import (
+    assignment_problem,
+    delivery_problem,
+    report_problem,
+    sensing_problem,
+    status_problem,
+)
+from aita_msgs.msg import RadioDelivery, RobotStatus, WorldSensing
 from aita_msgs.srv import Report
 
 ROSTER = 10
 
 
 def good_status(step: int = 5) -> RobotStatus:
-    msg = RobotStatus(step=step, robot_id=3, task=1, state=4)
+    msg = RobotStatus(step=step, robot_id=3, live=True, task=1, state=4)
     msg.known_ids, msg.known_tasks, msg.known_states = [3, 4], [1, -1], [4, 0]
     msg.known_work, msg.known_heard_step = [1, 0, 0, 2, 0, 0], [5, 2]
     return msg
 
 
+def good_sensing(roster: int = ROSTER) -> WorldSensing:
+    return WorldSensing(step=5, live=[True] * roster, carrying=[False] * roster, area=[0] * roster,
+                        x=[0.0] * roster, y=[0.0] * roster, theta=[0.0] * roster, work_done=[0] * (3 * roster))
+
+
 def test_what_the_system_sends_is_accepted() -> None:
     assert status_problem(good_status(), ROSTER) is None
-    assert assignment_problem(Assignment(step=7, robot_id=9, task=-1, state=0), ROSTER, 7) is None
+    assert assignment_problem(RobotStatus(step=7, robot_id=9, task=-1, state=0), ROSTER, 7) is None
     assert report_problem(Report.Request(step=7, robot_id=0, task=2, state=3), ROSTER, 7) is None
-    assert inbox_problem(RadioPacket(step=6, receiver_id=2, delivered=True, status=good_status()), 2, ROSTER) is None
+    assert sensing_problem(good_sensing(), ROSTER) is None
+    delivery = RadioDelivery(step=6, packet=[-1, 0] + [-1] * (ROSTER - 2), statuses=[good_status()])
+    assert delivery_problem(delivery, ROSTER) is None
 
 
 def test_forgeries_are_named() -> None:
@@ -40,9 +53,20 @@ def test_forgeries_are_named() -> None:
     bad = good_status()
     bad.known_heard_step = [5, 9]
     assert "future" in status_problem(bad, ROSTER)
-    assert "expected" in assignment_problem(Assignment(step=6, robot_id=1), ROSTER, 7)
+    assert "expected" in assignment_problem(RobotStatus(step=6, robot_id=1), ROSTER, 7)
     assert "before" in report_problem(Report.Request(step=3, robot_id=1), ROSTER, 7)
-    assert "addressed" in inbox_problem(RadioPacket(receiver_id=1), 2, ROSTER)
+    assert "length" in sensing_problem(good_sensing(ROSTER - 1), ROSTER)
+    nan = good_sensing()
+    nan.theta[4] = math.inf
+    assert "finite" in sensing_problem(nan, ROSTER)
+    assert "length" in delivery_problem(RadioDelivery(packet=[-1] * 3), ROSTER)
+    assert "outside" in delivery_problem(RadioDelivery(packet=[1] + [-1] * (ROSTER - 1), statuses=[good_status()]),
+                                         ROSTER)
+    twice = RadioDelivery(packet=[0, 1] + [-1] * (ROSTER - 2), statuses=[good_status(), good_status()])
+    assert "twice" in delivery_problem(twice, ROSTER)
+    forged = good_status()
+    forged.known_ids = [3, 40]
+    assert "roster" in delivery_problem(RadioDelivery(packet=[0] * ROSTER, statuses=[forged]), ROSTER)
 
 
 @settings(max_examples=300, deadline=None)

@@ -23,9 +23,15 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 SHORT = ["--robots", "8", "--steps", "150", "--set", "run.target_processed=null", "--quiet", "--no-figures"]
 
 
+# As from a fresh shell: every run a test starts claims a ROS domain of its own (the test
+# session's domain, inherited, would put back-to-back runs on one domain, where the last
+# run's participants linger in discovery for their lease).
+FRESH_ENV = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
+
+
 def aita(*args: str, timeout: float = 180) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "aita_tools.cli", *args], capture_output=True, text=True,
-                          timeout=timeout)
+                          timeout=timeout, env=FRESH_ENV)
 
 
 def shm_files() -> set[str]:
@@ -80,7 +86,7 @@ def test_inspection_commands_see_the_live_node_set(tmp_path: Path) -> None:
     launcher = subprocess.Popen([sys.executable, "-m", "aita_tools.cli", "run", "--engine", "ros", "--robots", "6",
                                  "--steps", "100000", "--set", "run.target_processed=null", "--quiet",
                                  "--no-figures", "--out", str(out)], stdout=subprocess.PIPE,
-                                stderr=subprocess.PIPE)
+                                stderr=subprocess.PIPE, env=FRESH_ENV)
     try:
         deadline = time.monotonic() + 60
         nodes: list[str] = []
@@ -93,9 +99,15 @@ def test_inspection_commands_see_the_live_node_set(tmp_path: Path) -> None:
         assert {"/world", "/radio", "/nest", "/recorder"} <= set(nodes)
         assert {f"/robot_{i}" for i in range(6)} <= set(nodes)
         topics = aita("topic", "list", "-t", "--run", str(out)).stdout
-        assert "/world/step [aita_msgs/msg/WorldStep]" in topics and "/robot_5/inbox" in topics
-        info = aita("topic", "info", "/robot_3/status", "--run", str(out)).stdout
-        assert "Type: aita_msgs/msg/RobotStatus" in info and "Subscription count: 2" in info
+        assert "/world/sensing [aita_msgs/msg/WorldSensing]" in topics
+        assert "/radio/delivery [aita_msgs/msg/RadioDelivery]" in topics and "/robot_5/status" in topics
+        # The world (assignment), the radio (broadcast) and the recorder; the inspector's own
+        # discovery may take a while to list every endpoint, so ask until it does (bounded).
+        for _ in range(10):
+            info = aita("topic", "info", "/robot_3/status", "--run", str(out)).stdout
+            if "Subscription count: 3" in info:
+                break
+        assert "Type: aita_msgs/msg/RobotStatus" in info and "Subscription count: 3" in info, info
         hz = aita("topic", "hz", "/clock", "--run", str(out), "--duration", "3").stdout
         assert "average rate:" in hz and float(hz.split()[2]) > 5
         echo = aita("topic", "echo", "/world/demand_supply", "--run", str(out), "--count", "1").stdout
@@ -155,13 +167,14 @@ def test_a_hostile_node_cannot_crash_or_corrupt_a_run(tmp_path: Path) -> None:
     import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-    from aita_msgs.msg import Assignment, RadioPacket, RobotSensing, RobotStatus
+    from aita_msgs.msg import RadioDelivery, RobotStatus, WorldSensing
     from aita_msgs.srv import Report
 
     out = tmp_path / "ros"
     args = ["--robots", "6", "--steps", "400", "--set", "run.target_processed=null", "--quiet", "--no-figures"]
     launcher = subprocess.Popen([sys.executable, "-m", "aita_tools.cli", "run", "--engine", "ros", *args,
-                                 "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                                 "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                env=FRESH_ENV)
     deadline = time.monotonic() + 60
     while not (out / "ros_domain").is_file() and time.monotonic() < deadline:
         time.sleep(0.2)
@@ -169,22 +182,21 @@ def test_a_hostile_node_cannot_crash_or_corrupt_a_run(tmp_path: Path) -> None:
     rclpy.init(context=context, domain_id=int((out / "ros_domain").read_text()))
     node = rclpy.create_node("hostile", context=context)
     q = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-    pubs = {"assign": node.create_publisher(Assignment, "/robot_0/assignment", q),
+    pubs = {"assign": node.create_publisher(RobotStatus, "/robot_0/status", q),
             "status": node.create_publisher(RobotStatus, "/robot_1/status", q),
-            "sense": node.create_publisher(RobotSensing, "/robot_2/sensing", q),
-            "inbox": node.create_publisher(RadioPacket, "/robot_3/inbox", q)}
+            "sense": node.create_publisher(WorldSensing, "/world/sensing", q),
+            "delivery": node.create_publisher(RadioDelivery, "/radio/delivery", q)}
     client = node.create_client(Report, "/nest/report")
     sent = 0
     try:
         while launcher.poll() is None and time.monotonic() < deadline + 120:
-            pubs["assign"].publish(Assignment(step=sent, robot_id=999, task=7, state=9))
-            nan = RobotStatus(step=sent, robot_id=1)
+            pubs["assign"].publish(RobotStatus(step=sent, robot_id=999, live=True, task=7, state=9))
+            nan = RobotStatus(step=sent, robot_id=1, live=True)
             nan.pose.x = math.nan
             pubs["status"].publish(nan)
-            pubs["status"].publish(RobotStatus(step=sent, robot_id=4000))
-            wrong = RobotSensing(step=sent, robot_id=5)
-            pubs["sense"].publish(wrong)
-            pubs["inbox"].publish(RadioPacket(step=sent, receiver_id=0, delivered=True))
+            pubs["status"].publish(RobotStatus(step=sent, robot_id=4000, live=True))
+            pubs["sense"].publish(WorldSensing(step=sent, live=[True] * 3))  # rows for 3 of 6 robots
+            pubs["delivery"].publish(RadioDelivery(step=sent, packet=[5, 0, 0, 0, 0, 0]))
             if client.service_is_ready():
                 client.call_async(Report.Request(step=0, robot_id=65000, task=100))
             sent += 1
@@ -200,7 +212,7 @@ def test_a_hostile_node_cannot_crash_or_corrupt_a_run(tmp_path: Path) -> None:
     for key in set(a) - {"engine", "wall_s"}:
         assert a[key] == b[key], (key, a[key], b[key])
     logs = "".join(p.read_text() for p in (out / "logs").glob("*.log"))
-    assert "dropped assignment" in logs and "dropped status" in logs and "dropped sensing" in logs
+    assert "dropped status" in logs and "dropped sensing" in logs and "dropped delivery" in logs
 
 
 def test_two_runs_at_once_never_see_each_other(tmp_path: Path) -> None:
@@ -303,7 +315,8 @@ def test_a_stalled_robot_is_marked_unresponsive_and_readmitted_when_it_resumes(t
                                  "--set", "ros.step_timeout_s=1.0", "--set",
                                  "ros.resend_s=0.2", "--set", "ros.report_timeout_s=0.5", "--quiet", "--no-figures",
                                  "--out", str(out)],
-                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                env=FRESH_ENV)
     try:
         deadline = time.monotonic() + 90
         robot = []
