@@ -6,7 +6,8 @@ profiles themselves are in :mod:`aita_allocators.ros.qos`; this module imports n
 | /clock | rosgraph_msgs/Clock | world -> anyone (sim time) | reliable, depth 10 |
 | /world/sensing | aita_msgs/WorldSensing | world -> every robot (its row), radio, nest | reliable, depth 10 |
 | /world/finished | aita_msgs/WorldStep | world -> recorder | reliable + transient local, depth 1 |
-| /robot_<i>/status | aita_msgs/RobotStatus | robot i -> world, radio, recorder | reliable, depth 100 |
+| /robots/status | aita_msgs/RobotStatuses | each robot process -> world, radio, recorder | reliable, depth 100 |
+| /robot_<i>/status (bag only) | aita_msgs/RobotStatus | recorder -> bag, at the status decimation | - |
 | /radio/delivery | aita_msgs/RadioDelivery | radio -> every robot (its packet) | reliable, depth 10 |
 | /radio/stats | aita_msgs/RadioStats | radio, nest -> recorder | reliable, depth 100 |
 | /world/demand_supply | aita_msgs/DemandSupply | world -> recorder | reliable, depth 10 |
@@ -17,10 +18,11 @@ profiles themselves are in :mod:`aita_allocators.ros.qos`; this module imports n
 | /nest/report (service) | aita_msgs/srv/Report | robots -> nest | services default |
 | /nest/ready | std_msgs/UInt32 (the nest's PID) | nest -> world | reliable + transient local, depth 1 |
 
-Per step the data plane moves one sensing message, one status per robot and one radio
-delivery: a robot's assignment travels in its status, and the world's and the radio's
-per-robot messages are batched (each robot reads its own row). The robots one process hosts
-share one subscription to each batched topic.
+Per step the data plane moves one sensing message, one RobotStatuses per robot process and
+one radio delivery: a robot's assignment travels in its status, each robot node computes its
+own, and the robots one process hosts send theirs together and share one subscription to each
+batched topic (each robot reads its own row). Messages between processes, not nodes, are what
+a step costs (about 50-150 us of CPU each here against 11 us within a process).
 
 Why reliable where the radio models loss: loss, range and capacity are applied by the radio
 node with seeded draws; the transport itself must not lose a packet on top, or runs stop
@@ -32,6 +34,7 @@ from __future__ import annotations
 
 CLOCK = "/clock"
 SENSING = "/world/sensing"
+STATUSES = "/robots/status"
 DELIVERY = "/radio/delivery"
 # The world announces its last step here; the recorder closes the bag once that step is in.
 FINISHED = "/world/finished"
@@ -52,6 +55,7 @@ SNAPSHOT_TYPE = "aita_msgs/msg/WorldSnapshot"
 DEMAND_SUPPLY_TYPE = "aita_msgs/msg/DemandSupply"
 RADIO_STATS_TYPE = "aita_msgs/msg/RadioStats"
 STATUS_TYPE = "aita_msgs/msg/RobotStatus"
+STATUSES_TYPE = "aita_msgs/msg/RobotStatuses"
 
 def robot_namespace(robot: int) -> str:
     """One namespace per robot."""
@@ -64,7 +68,7 @@ def node_name(robot: int) -> str:
 
 
 def status_topic(robot: int) -> str:
-    """Robot -> world, radio, recorder: the robot's assignment and broadcast."""
+    """The bag's topic of a robot's statuses (live, they travel in :data:`STATUSES`)."""
     return f"{robot_namespace(robot)}/status"
 
 

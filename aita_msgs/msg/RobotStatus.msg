@@ -1,6 +1,7 @@
 # A robot's one message per step: what it does (its assignment, which the world executes)
 # and what it broadcasts over the radio (its status, its belief of the demand, and what it
-# remembers of the other robots: DAITA gossip). The world, the radio and the recorder read it.
+# remembers of the other robots: DAITA gossip). The world, the radio and the recorder read it
+# (in a RobotStatuses of the robot's process); the bag keeps it on /robot_<i>/status.
 # Work counters are cumulative, never deltas, so merging a packet twice counts nothing twice.
 #
 # step, robot_id and live come first and stay first: the recorder reads them from the CDR

@@ -1,7 +1,9 @@
 """``recorder``: subscribes raw to the run's topics and writes the rosbag2 MCAP folder.
 
 Messages are written as they arrive, as CDR bytes (no deserialisation), stamped with the
-simulated time of the step they carry. Robot statuses are kept at the status decimation.
+simulated time of the step they carry. Robot statuses are kept at the status decimation: the
+robot processes' RobotStatuses of those steps are opened and each live robot's status goes to
+its own /robot_<i>/status, as the in-process engine writes it.
 The bag is finalised on SIGINT/SIGTERM, or by itself once the world has announced its last
 step and that step's demand/supply and snapshot are in.
 """
@@ -24,8 +26,6 @@ from aita_sim.config import load_experiment_file
 from aita_sim.recording.bag import BagWriter
 
 _STEP = struct.Struct("<I")  # `step` is the first field of every aita_msgs message recorded
-# RobotStatus: step (uint32) at 4, robot_id (uint16) at 8, live (bool) at 10.
-_LIVE_OFFSET = 10
 
 
 def step_of(data: bytes) -> int:
@@ -58,6 +58,7 @@ class RecorderNode(Node):
         if available()[exp.run.allocator].broadcasts:
             self.final_topics.append((graph.RADIO_STATS, -1))
         self.closing: Any = None
+        self.statuses_cls = message_class(graph.STATUSES_TYPE)
         self.roster = exp.run.robots
         self.duplicate_window = exp.ros.duplicate_window
         self.rejected = Rejections(self.get_logger())
@@ -69,18 +70,18 @@ class RecorderNode(Node):
         self.latest: dict[str, int] = {}
         self.closed = False
         for topic, type_name in topics.items():
-            self.create_subscription(message_class(type_name), topic, self._callback(topic, type_name), qos.RECORDER,
-                                     raw=True)
+            if type_name != graph.STATUS_TYPE:  # statuses arrive batched, below
+                self.create_subscription(message_class(type_name), topic, self._callback(topic, type_name),
+                                         qos.RECORDER, raw=True)
+        self.create_subscription(message_class(graph.STATUSES_TYPE), graph.STATUSES, self._on_statuses, qos.RECORDER,
+                                 raw=True)
         from aita_msgs.msg import WorldStep
 
         self.create_subscription(WorldStep, graph.FINISHED, self._on_finished, qos.LATCHED)
 
     def _callback(self, topic: str, type_name: str) -> Any:
         is_clock = type_name == graph.CLOCK_TYPE
-        is_status = type_name == graph.STATUS_TYPE
-        robot = int(topic.split("/")[1].split("_")[1]) if is_status else -1
-        status_cls = message_class(graph.STATUS_TYPE) if is_status else None
-        once = type_name in (graph.DEMAND_SUPPLY_TYPE, graph.SNAPSHOT_TYPE) or is_status
+        once = type_name in (graph.DEMAND_SUPPLY_TYPE, graph.SNAPSHOT_TYPE)
 
         def write(data: bytes) -> None:
             if self.closed:
@@ -91,38 +92,44 @@ class RecorderNode(Node):
             if len(data) < 8:
                 self.rejected.drop(topic, "message too short")
                 return
-            step = step_of(data)
-            if is_status and (step % self.status_every or not data[_LIVE_OFFSET]):
-                # Statuses are recorded at the decimation, and only those of robots in the arena
-                # (the others carry their last assignment, not a broadcast).
-                return
-            if is_status:
-                # Robots' broadcasts are the one thing anyone may publish: check what is recorded.
-                from rclpy.serialization import deserialize_message
-
-                try:
-                    msg = deserialize_message(data, status_cls)
-                except Exception:  # noqa: BLE001 - malformed CDR
-                    self.rejected.drop(topic, "malformed CDR")
-                    return
-                problem = status_problem(msg, self.roster)
-                if problem is None and msg.robot_id != robot:
-                    problem = f"robot_id {msg.robot_id} on robot {robot}'s topic"
-                if problem is not None:
-                    self.rejected.drop(topic, problem)
-                    return
-            if once:
-                recent = self.seen.setdefault(topic, collections.deque(maxlen=self.duplicate_window))
-                if step in recent:
-                    self.rejected.drop(topic, f"second message for step {step}")
-                    return
-                recent.append(step)
-            self.writer.write(topic, step * self.dt_ns, data)
-            self.latest[topic] = max(step, self.latest.get(topic, -1))
-            if self.final_step is not None:
-                self._maybe_close()
+            self._write(topic, step_of(data), data, once)
 
         return write
+
+    def _write(self, topic: str, step: int, data: bytes, once: bool) -> None:
+        if once:
+            recent = self.seen.setdefault(topic, collections.deque(maxlen=self.duplicate_window))
+            if step in recent:
+                self.rejected.drop(topic, f"second message for step {step}")
+                return
+            recent.append(step)
+        self.writer.write(topic, step * self.dt_ns, data)
+        self.latest[topic] = max(step, self.latest.get(topic, -1))
+        if self.final_step is not None:
+            self._maybe_close()
+
+    def _on_statuses(self, data: bytes) -> None:
+        """A robot process's statuses of a step: at the decimation, each live robot's status
+        to its own topic (robots' broadcasts are what anyone may publish: check them)."""
+        if self.closed or len(data) < 8 or step_of(data) % self.status_every:
+            return
+        from rclpy.serialization import deserialize_message, serialize_message
+
+        try:
+            msg = deserialize_message(data, self.statuses_cls)
+        except Exception:  # noqa: BLE001 - malformed CDR
+            self.rejected.drop(graph.STATUSES, "malformed CDR")
+            return
+        for status in msg.statuses:
+            if not status.live:
+                continue  # a robot out of the arena broadcasts nothing
+            problem = status_problem(status, self.roster)
+            if problem is None and status.step != msg.step:
+                problem = f"status of step {status.step} in the statuses of step {msg.step}"
+            if problem is not None:
+                self.rejected.drop(graph.STATUSES, problem)
+                continue
+            self._write(graph.status_topic(int(status.robot_id)), int(status.step), serialize_message(status), True)
 
     def _on_finished(self, msg: Any) -> None:
         self.final_step = int(msg.step)

@@ -2,15 +2,16 @@
 
 Per step: take this robot's row of the world's sensing and (for allocators that talk) its
 packet of the radio's delivery for that step, run the allocator on a batch of one, for CAITA
-call the nest's report service and keep the reply for the next step, then publish the one
+call the nest's report service and keep the reply for the next step, then answer with the one
 status of the step, which carries the assignment the world executes and the broadcast the
 radio filters. The world advances only when every robot has answered, so each step's inputs
 are complete before anyone acts: the run is the in-process run, message for message.
 
 The robots one process hosts form a :class:`RobotGroup`: the group holds one subscription to
-each batched topic (one delivery per process instead of one per robot) and hands every node
-its own row; each node keeps its own allocator, state, publisher and nest client. Run a
-group: ``python -m aita_allocators.ros.robot_node --config RUN/config.yaml --robots 0-19``.
+each batched topic and hands every node its own row, and sends its nodes' statuses of a step
+together (one message per process and step: messages between processes are what a step
+costs); each node keeps its own allocator, state and nest client. Run a group:
+``python -m aita_allocators.ros.robot_node --config RUN/config.yaml --robots 0-19``.
 """
 from __future__ import annotations
 
@@ -31,7 +32,7 @@ from aita_allocators.ros.convert import Sensed
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.validate import Rejections, delivery_problem, sensing_problem
 from aita_allocators.run_config import RunConfig, run_config_from_mapping
-from aita_msgs.msg import RadioDelivery, RobotStatus, WorldSensing
+from aita_msgs.msg import RadioDelivery, RobotStatus, RobotStatuses, WorldSensing
 from aita_msgs.srv import Report
 
 
@@ -58,18 +59,14 @@ class RobotNode(Node):
         self.pending_steps = exp.ros.pending_steps
         self.report_timeout_s = exp.ros.report_timeout_s
         self.report_client = self.create_client(Report, graph.REPORT_SERVICE) if uses_nest(exp.run.allocator) else None
-        # Created once the group hears everything it needs: the world sees the publisher only
-        # then, so no step-0 message can be lost.
-        self.status_pub: Any = None
+        # Set by the group once it hears everything it needs (the world sees the group's
+        # publisher only then, so no step-0 message can be lost).
+        self.answer: Any = None
         self.group: RobotGroup | None = None
 
     def ready(self) -> bool:
         """Whether this robot's own links are up (the nest's service, for CAITA)."""
         return self.report_client is None or self.report_client.service_is_ready()
-
-    def join(self) -> None:
-        """Join the lock step: publish statuses from now on."""
-        self.status_pub = self.create_publisher(RobotStatus, graph.status_topic(self.robot), qos.LOCKSTEP)
 
     def take_sensing(self, seen: Sensed) -> None:
         """This robot's row of a step's sensing."""
@@ -96,7 +93,7 @@ class RobotNode(Node):
             self.rejected.drop(what, "stale: more than ros.pending_steps steps buffered")
 
     def _try_step(self) -> None:
-        if self.busy_step is not None or self.status_pub is None:
+        if self.busy_step is not None or self.answer is None:
             return
         ready = [k for k in self.sensing if not (self.talks and k > 0 and k not in self.inbox)]
         if not ready:
@@ -137,7 +134,7 @@ class RobotNode(Node):
         self._publish(status)
 
     def _publish(self, status: RobotStatus) -> None:
-        self.status_pub.publish(status)
+        self.answer(status)
         self._try_step()
 
 
@@ -151,6 +148,9 @@ class RobotGroup:
         host = self.nodes[0]
         self.host = host
         host.group = self  # the group lives as long as its host node
+        self.robots = [node.robot for node in self.nodes]
+        self.pending: dict[int, dict[int, RobotStatus]] = {}
+        self.status_pub: Any = None
         self.talks = host.talks
         self.rejected = Rejections(host.get_logger())
         host.create_subscription(WorldSensing, graph.SENSING, self._on_sensing, qos.LOCKSTEP)
@@ -166,8 +166,23 @@ class RobotGroup:
             ok &= self.host.count_publishers(graph.DELIVERY) >= 1
         if ok and all(node.ready() for node in self.nodes):
             self._ready_timer.cancel()
+            self.status_pub = self.host.create_publisher(RobotStatuses, graph.STATUSES, qos.LOCKSTEP)
             for node in self.nodes:
-                node.join()
+                node.answer = self._answer
+
+    def _answer(self, status: RobotStatus) -> None:
+        """Collect a node's status; send the step's statuses once every node has answered
+        (a step some node skipped, being late, goes out as it is when a newer one starts)."""
+        step = int(status.step)
+        self.pending.setdefault(step, {})[int(status.robot_id)] = status
+        for old in sorted(k for k in self.pending if k < step):
+            self._send(old)
+        if len(self.pending[step]) == len(self.nodes):
+            self._send(step)
+
+    def _send(self, step: int) -> None:
+        statuses = self.pending.pop(step)
+        self.status_pub.publish(RobotStatuses(step=step, statuses=[statuses[r] for r in self.robots if r in statuses]))
 
     def _on_sensing(self, msg: WorldSensing) -> None:
         problem = sensing_problem(msg, self.roster)

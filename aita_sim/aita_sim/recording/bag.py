@@ -14,8 +14,8 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
 
-MSG_NAMES = ("Assignment", "RobotStatus", "WorldSensing", "RadioDelivery", "RadioStats", "DemandSupply",
-             "WorldSnapshot", "WorldStep")
+MSG_NAMES = ("Assignment", "RobotStatus", "RobotStatuses", "WorldSensing", "RadioDelivery", "RadioStats",
+             "DemandSupply", "WorldSnapshot", "WorldStep")
 
 
 def _msg_dir() -> Path:

@@ -22,7 +22,7 @@ from aita_allocators.ros import qos
 from aita_allocators.ros.convert import sequence
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.validate import Rejections, status_problem
-from aita_msgs.msg import RadioDelivery, RadioStats, RobotStatus, WorldSensing
+from aita_msgs.msg import RadioDelivery, RadioStats, RobotStatus, RobotStatuses, WorldSensing
 from aita_sim.config import load_experiment_file
 from aita_sim.radio import Medium
 from aita_sim.recording import messages
@@ -45,8 +45,7 @@ class RadioNode(Node):
         faults = exp.world.faults
         self.groups = len(graph.robot_groups(self.n, exp.ros.robots_per_process,
                                              faults.fail_robots if faults.fail_at is not None else ()))
-        for i in range(self.n):
-            self.create_subscription(RobotStatus, graph.status_topic(i), self._status_callback(i), qos.LOCKSTEP)
+        self.create_subscription(RobotStatuses, graph.STATUSES, self._on_statuses, qos.LOCKSTEP)
         self.step_sub: Any = None
         self.first_seen: dict[int, float] = {}
         self.rejected = Rejections(self.get_logger())
@@ -74,15 +73,15 @@ class RadioNode(Node):
         self.first_seen.setdefault(int(msg.step), time.perf_counter())
         self._try(int(msg.step))
 
-    def _status_callback(self, robot: int) -> Any:
-        return lambda msg: self._on_status(msg, robot)
+    def _on_statuses(self, msg: RobotStatuses) -> None:
+        for status in msg.statuses:
+            self._on_status(status)
+        self._try(int(msg.step))
 
-    def _on_status(self, msg: RobotStatus, robot: int) -> None:
+    def _on_status(self, msg: RobotStatus) -> None:
         if not msg.live:
             return  # a robot out of the arena answers the world, but does not broadcast
         problem = status_problem(msg, self.n)
-        if problem is None and msg.robot_id != robot:
-            problem = f"robot_id {msg.robot_id} on robot {robot}'s topic"
         if problem is None and msg.step <= self.delivered_up_to:
             problem = f"step {msg.step} already delivered"
         if problem is not None:
@@ -91,7 +90,6 @@ class RadioNode(Node):
         step = int(msg.step)
         self.statuses.setdefault(step, {})[int(msg.robot_id)] = msg
         self.first_seen.setdefault(step, time.perf_counter())
-        self._try(step)
 
     def _try(self, step: int) -> None:
         world = self.steps.get(step)

@@ -39,7 +39,7 @@ from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import qos
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.validate import Rejections, assignment_problem, status_problem
-from aita_msgs.msg import DemandSupply, RobotStatus, WorldSensing, WorldSnapshot, WorldStep
+from aita_msgs.msg import DemandSupply, RobotStatus, RobotStatuses, WorldSensing, WorldSnapshot, WorldStep
 from aita_sim.config import load_experiment_file
 from aita_sim.recording import messages
 from aita_sim.ros import control
@@ -70,8 +70,7 @@ class WorldNode(Node):
         self.finished_pub = self.create_publisher(WorldStep, graph.FINISHED, qos.LATCHED)
         self.poses_pub = self.create_publisher(PoseArray, graph.POSES, qos.VIEWER)
         self.markers_pub = self.create_publisher(MarkerArray, graph.MARKERS, qos.VIEWER)
-        for i in range(self.n):
-            self.create_subscription(RobotStatus, graph.status_topic(i), self._status_callback(i), qos.LOCKSTEP)
+        self.create_subscription(RobotStatuses, graph.STATUSES, self._on_statuses, qos.LOCKSTEP)
         faults = exp.world.faults
         self.groups = len(graph.robot_groups(self.n, exp.ros.robots_per_process,
                                              faults.fail_robots if faults.fail_at is not None else ()))
@@ -101,9 +100,9 @@ class WorldNode(Node):
     # -------------------------------------------------------------------- start-up and timeouts
 
     def _graph_ready(self) -> bool:
-        # A robot creates its status publisher only once its group hears the world (and the
-        # radio), so a status publisher on every robot's topic means every robot is in.
-        ok = all(self.count_publishers(graph.status_topic(i)) >= 1 for i in range(self.n))
+        # A robot process creates its status publisher only once it hears the world (and the
+        # radio), so a status publisher per robot process means every robot is in.
+        ok = self.count_publishers(graph.STATUSES) >= self.groups
         for pub in (self.demand_pub, self.snapshot_pub, self.finished_pub, self.clock_pub):
             ok &= pub.get_subscription_count() >= 1
         ok &= self.sensing_pub.get_subscription_count() >= self.groups + int(self.talks) + int(self.uses_nest)
@@ -191,22 +190,22 @@ class WorldNode(Node):
         self.sensing_pub.publish(messages.sensing(s, w.live, w.areas(), not self.schedule.nest_reachable(s.step),
                                                   self.dt))
 
-    def _status_callback(self, robot: int) -> Any:
-        return lambda msg: self._on_status(msg, robot)
-
-    def _on_status(self, msg: RobotStatus, robot: int) -> None:
+    def _on_statuses(self, msg: RobotStatuses) -> None:
         if not self.started or self.finished:
             return
+        if msg.step != self.world.state.step:
+            return  # a late duplicate (a resent step answered twice), not news
+        for status in msg.statuses:
+            self._on_status(status)
+
+    def _on_status(self, msg: RobotStatus) -> None:
         # The whole status is checked (not only the assignment it carries): a malformed
         # broadcast is no answer.
         problem = assignment_problem(msg, self.n, self.world.state.step) or status_problem(msg, self.n)
-        if problem is None and msg.robot_id != robot:
-            problem = f"robot_id {msg.robot_id} on robot {robot}'s topic"
         if problem is not None:
-            if msg.step != self.world.state.step and msg.robot_id == robot:
-                return  # a late duplicate, not an attack
             self.rejected.drop("status", problem)
             return
+        robot = int(msg.robot_id)
         if not self.responsive[robot] and not self._broken_down()[robot]:
             # A robot marked unresponsive answered this step in time: it was late, not dead.
             self.responsive[robot] = True

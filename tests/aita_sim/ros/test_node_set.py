@@ -100,14 +100,15 @@ def test_inspection_commands_see_the_live_node_set(tmp_path: Path) -> None:
         assert {f"/robot_{i}" for i in range(6)} <= set(nodes)
         topics = aita("topic", "list", "-t", "--run", str(out)).stdout
         assert "/world/sensing [aita_msgs/msg/WorldSensing]" in topics
-        assert "/radio/delivery [aita_msgs/msg/RadioDelivery]" in topics and "/robot_5/status" in topics
+        assert "/radio/delivery [aita_msgs/msg/RadioDelivery]" in topics
+        assert "/robots/status [aita_msgs/msg/RobotStatuses]" in topics
         # The world (assignment), the radio (broadcast) and the recorder; the inspector's own
         # discovery may take a while to list every endpoint, so ask until it does (bounded).
         for _ in range(10):
-            info = aita("topic", "info", "/robot_3/status", "--run", str(out)).stdout
+            info = aita("topic", "info", "/robots/status", "--run", str(out)).stdout
             if "Subscription count: 3" in info:
                 break
-        assert "Type: aita_msgs/msg/RobotStatus" in info and "Subscription count: 3" in info, info
+        assert "Type: aita_msgs/msg/RobotStatuses" in info and "Subscription count: 3" in info, info
         hz = aita("topic", "hz", "/clock", "--run", str(out), "--duration", "3").stdout
         assert "average rate:" in hz and float(hz.split()[2]) > 5
         echo = aita("topic", "echo", "/world/demand_supply", "--run", str(out), "--count", "1").stdout
@@ -167,7 +168,7 @@ def test_a_hostile_node_cannot_crash_or_corrupt_a_run(tmp_path: Path) -> None:
     import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-    from aita_msgs.msg import RadioDelivery, RobotStatus, WorldSensing
+    from aita_msgs.msg import RadioDelivery, RobotStatus, RobotStatuses, WorldSensing
     from aita_msgs.srv import Report
 
     out = tmp_path / "ros"
@@ -182,19 +183,18 @@ def test_a_hostile_node_cannot_crash_or_corrupt_a_run(tmp_path: Path) -> None:
     rclpy.init(context=context, domain_id=int((out / "ros_domain").read_text()))
     node = rclpy.create_node("hostile", context=context)
     q = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-    pubs = {"assign": node.create_publisher(RobotStatus, "/robot_0/status", q),
-            "status": node.create_publisher(RobotStatus, "/robot_1/status", q),
+    pubs = {"status": node.create_publisher(RobotStatuses, "/robots/status", q),
             "sense": node.create_publisher(WorldSensing, "/world/sensing", q),
             "delivery": node.create_publisher(RadioDelivery, "/radio/delivery", q)}
     client = node.create_client(Report, "/nest/report")
     sent = 0
     try:
         while launcher.poll() is None and time.monotonic() < deadline + 120:
-            pubs["assign"].publish(RobotStatus(step=sent, robot_id=999, live=True, task=7, state=9))
             nan = RobotStatus(step=sent, robot_id=1, live=True)
             nan.pose.x = math.nan
-            pubs["status"].publish(nan)
-            pubs["status"].publish(RobotStatus(step=sent, robot_id=4000, live=True))
+            forged = [RobotStatus(step=sent, robot_id=999, live=True, task=7, state=9), nan,
+                      RobotStatus(step=sent, robot_id=4000, live=True)]
+            pubs["status"].publish(RobotStatuses(step=sent, statuses=forged))
             pubs["sense"].publish(WorldSensing(step=sent, live=[True] * 3))  # rows for 3 of 6 robots
             pubs["delivery"].publish(RadioDelivery(step=sent, packet=[5, 0, 0, 0, 0, 0]))
             if client.service_is_ready():

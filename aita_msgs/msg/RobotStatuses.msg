@@ -1,0 +1,8 @@
+# The statuses of the robots one process hosts, for one step: one message per robot process
+# per step instead of one per robot (each robot node still computes its own status).
+# The recorder writes each robot's status to that robot's /robot_<i>/status in the bag.
+
+# Simulation step the statuses refer to (first, at CDR offset 4: the recorder reads it raw).
+uint32 step
+# One status per robot of the process, each from its own allocator.
+RobotStatus[] statuses
