@@ -49,3 +49,22 @@ def test_bench_prints_json_rows(tmp_path: Path) -> None:
     assert {"engine", "robots", "allocator", "steps_per_s", "robot_steps_per_s"} <= set(row)
     assert row["engine"] == "inproc" and row["robots"] == 40 and row["robot_steps_per_s"] > 0
     assert json.loads((tmp_path / "bench.json").read_text())["rows"][0]["robots"] == 40
+
+
+def test_a_bag_of_an_older_layout_is_named_and_not_replayed(tmp_path: Path) -> None:
+    """Bags say their message layout; replaying an older one would be misread, so bag play
+    refuses it by name, while metrics still decode it from its own schemas."""
+    import yaml
+
+    out = tmp_path / "run"
+    assert aita("run", "--engine", "inproc", "--robots", "4", "--steps", "60", "--set", "run.target_processed=null",
+                "--out", str(out), "--quiet", "--no-figures").returncode == 0
+    meta_path = out / "bag" / "metadata.yaml"
+    meta = yaml.safe_load(meta_path.read_text())
+    assert meta["rosbag2_bagfile_information"]["custom_data"] == {"aita_bag_format": "2"}
+    del meta["rosbag2_bagfile_information"]["custom_data"]  # as bags before the format key
+    meta_path.write_text(yaml.safe_dump(meta))
+    played = aita("bag", "play", str(out), "--limit", "1")
+    assert played.returncode == 2 and "recorded in bag format 1" in played.stderr
+    assert len(played.stderr.strip().splitlines()) == 1
+    assert aita("metrics", str(out)).returncode == 0

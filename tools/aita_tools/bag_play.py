@@ -25,9 +25,17 @@ def _recorded(folder: Path, topics: list[str] | None) -> Iterator[tuple[str, str
 
 def bag_play(args: argparse.Namespace) -> int:
     """Republish a recorded run with /clock, at ``--rate`` times simulated time."""
+    from aita_sim.recording.bag import BAG_FORMAT, bag_format
+
     folder = bag_folder(args.bag)
     if args.rate <= 0:
         raise UserError("--rate must be > 0")
+    recorded = bag_format(folder)
+    if recorded != BAG_FORMAT:
+        # Replay publishes the recorded bytes as today's message types: an older layout would
+        # be misread by every subscriber. Metrics and figures decode old bags from their schemas.
+        raise UserError(f"{folder}: recorded in bag format {recorded}, this version replays format {BAG_FORMAT} "
+                        f"(aita metrics and aita plot still read it)")
     if not os.environ.get("ROS_DOMAIN_ID") and args.domain is None and not args.run:
         args.domain = None  # contain() claims a fresh domain; it is printed below
     elif args.run or args.domain is not None:

@@ -15,7 +15,7 @@ def bag_recover(args: argparse.Namespace) -> int:
     from mcap.stream_reader import StreamReader
     from rosbags.rosbag2 import StoragePlugin, Writer
 
-    from aita_sim.recording.bag import typestore
+    from aita_sim.recording.bag import BAG_FORMAT, BAG_FORMAT_KEY, typestore
 
     folder = Path(args.bag)
     if (folder / "bag").is_dir():
@@ -44,7 +44,10 @@ def bag_recover(args: argparse.Namespace) -> int:
     if not messages:
         raise UserError(f"{files[0]}: nothing recoverable (the recorder died before its first chunk was written)")
     store = typestore()
-    with Writer(out, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
+    writer = Writer(out, version=9, storage_plugin=StoragePlugin.MCAP)
+    # The cut bag was written by this version's recorder: its messages are today's layout.
+    writer.set_custom_data(BAG_FORMAT_KEY, BAG_FORMAT)
+    with writer:
         connections = {cid: writer.add_connection(topic, msgtype, typestore=store)
                        for cid, (topic, msgtype) in channels.items()}
         for cid, stamp, data in sorted(messages, key=lambda m: m[1]):

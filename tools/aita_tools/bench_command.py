@@ -71,13 +71,16 @@ def bench_ros(args: Any) -> list[dict[str, Any]]:
         with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp:
             out = Path(tmp) / "run"
             run_folder.prepare(out, exp)
-            wall = run_ros(exp, out, progress=False)
+            timings: dict[str, float] = {}
+            wall = run_ros(exp, out, progress=False, timings=timings)
         row = {"engine": "ros", "robots": robots, "allocator": exp.run.allocator, "steps": steps,
-               "steps_per_s": round(steps / wall, 1), "robot_steps_per_s": round(steps * robots / wall, 1)}
+               "steps_per_s": round(steps / wall, 1), "robot_steps_per_s": round(steps * robots / wall, 1),
+               "startup_s": round(timings.get("startup_s", float("nan")), 2)}
         rows.append(row)
         print(json.dumps(row) if args.json else
               f"    ros {robots:>6} {row['allocator']:>9} {row['steps_per_s']:>10.1f} steps/s "
-              f"{row['robot_steps_per_s']:>12.0f} robot-steps/s", flush=True)
+              f"{row['robot_steps_per_s']:>12.0f} robot-steps/s, first step after {row['startup_s']:.1f} s",
+              flush=True)
     return rows
 
 

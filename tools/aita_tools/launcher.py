@@ -108,8 +108,9 @@ def _fail(nodes: NodeSet, why: str) -> UserError:
     return UserError(why + ("\n" + "\n".join(tails) if tails else ""))
 
 
-def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
-    """Run the node set to the end condition; returns the wall time of the stepping."""
+def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float] | None = None) -> float:
+    """Run the node set to the end condition; returns the wall time of the stepping. With
+    ``timings``, also fills ``startup_s``: from the first process started to the first step."""
     from tqdm import tqdm
 
     containment = dds.contain()
@@ -161,6 +162,8 @@ def run_ros(exp: Any, out: Path, progress: bool = True) -> float:
             event = control.parse_event(raw.decode(errors="replace").strip())
             if isinstance(event, control.GraphComplete):
                 stepping = True
+                if timings is not None:
+                    timings["startup_s"] = time.perf_counter() - started
             elif isinstance(event, control.Progress):
                 reached[0] = event.step
                 bar.update(event.step - bar.n)

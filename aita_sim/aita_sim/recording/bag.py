@@ -14,6 +14,11 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
 
+# The layout of the messages a bag holds: 2 since robot statuses carry ``live`` and ``go_home``
+# (bags without the key are format 1). Written in metadata.yaml's custom_data.
+BAG_FORMAT = "2"
+BAG_FORMAT_KEY = "aita_bag_format"
+
 MSG_NAMES = ("Assignment", "RobotStatus", "RobotStatuses", "WorldSensing", "RadioDelivery", "RadioStats",
              "DemandSupply", "WorldSnapshot", "WorldStep")
 
@@ -50,6 +55,7 @@ class BagWriter:
         self.count = 0
 
     def __enter__(self) -> BagWriter:
+        self._writer.set_custom_data(BAG_FORMAT_KEY, BAG_FORMAT)
         self._writer.open()
         for topic, msgtype in self._topics.items():
             self._connections[topic] = self._writer.add_connection(topic, msgtype, typestore=self._store)
@@ -62,3 +68,12 @@ class BagWriter:
 
     def __exit__(self, *exc: object) -> None:
         self._writer.close()
+
+
+def bag_format(folder: Path) -> str:
+    """The message layout a rosbag2 folder was recorded in ("1" for bags that do not say)."""
+    import yaml
+
+    meta = yaml.safe_load((Path(folder) / "metadata.yaml").read_text()) or {}
+    custom = (meta.get("rosbag2_bagfile_information") or {}).get("custom_data") or {}
+    return str(custom.get(BAG_FORMAT_KEY, "1"))
