@@ -38,6 +38,8 @@ def load(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict[str, Any]:
         data = yaml.safe_load(path.read_text()) or {}
     except yaml.YAMLError as error:
         raise UserError(f"{path}: not valid YAML: {error}".replace("\n", " ")) from None
+    except UnicodeDecodeError:
+        raise UserError(f"{path}: not a text file (a config is YAML)") from None
     if not isinstance(data, dict):
         raise UserError(f"{path}: must be a mapping of keys to values")
     base_name = data.pop("extends", None)

@@ -176,7 +176,7 @@ def bag_info(args: argparse.Namespace) -> int:
             print("Topic information:")
             for c in sorted(reader.connections, key=lambda c: c.topic):
                 print(f"  Topic: {c.topic} | Type: {c.msgtype} | Count: {c.msgcount} | Serialization Format: cdr")
-    except UserError:
+    except (UserError, BrokenPipeError):
         raise
     except Exception as error:  # noqa: BLE001 - any rosbags/mcap failure means an unreadable bag
         raise UserError(f"{folder}: cannot read the bag ({type(error).__name__}: {error})") from None

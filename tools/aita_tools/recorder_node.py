@@ -21,7 +21,7 @@ from aita_allocators import graph
 from aita_allocators.algorithms import uses_nest
 from aita_allocators.ros import qos
 from aita_allocators.ros.runtime import message_class, node_main
-from aita_allocators.ros.validate import Rejections, status_problem
+from aita_allocators.ros.validate import Rejections, snapshot_problem, status_problem
 from aita_sim.config import load_experiment_file
 from aita_sim.recording.bag import BagWriter
 
@@ -82,6 +82,7 @@ class RecorderNode(Node):
     def _callback(self, topic: str, type_name: str) -> Any:
         is_clock = type_name == graph.CLOCK_TYPE
         once = type_name in (graph.DEMAND_SUPPLY_TYPE, graph.SNAPSHOT_TYPE)
+        snapshot_cls = message_class(type_name) if type_name == graph.SNAPSHOT_TYPE else None
 
         def write(data: bytes) -> None:
             if self.closed:
@@ -92,6 +93,17 @@ class RecorderNode(Node):
             if len(data) < 8:
                 self.rejected.drop(topic, "message too short")
                 return
+            if snapshot_cls is not None:
+                # Figures and metrics read snapshots whole: a malformed one is not recorded.
+                from rclpy.serialization import deserialize_message
+
+                try:
+                    problem = snapshot_problem(deserialize_message(data, snapshot_cls), self.roster)
+                except Exception:  # noqa: BLE001 - malformed CDR
+                    problem = "malformed CDR"
+                if problem is not None:
+                    self.rejected.drop(topic, problem)
+                    return
             self._write(topic, step_of(data), data, once)
 
         return write

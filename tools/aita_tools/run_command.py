@@ -28,6 +28,8 @@ def main(args: argparse.Namespace) -> int:
         bag = run_folder.prepare(out, exp)
     except FileExistsError as error:
         raise UserError(str(error)) from None
+    except OSError as error:
+        raise UserError(f"--out {out}: cannot create the run folder ({error.strerror})") from None
     if args.engine == "inproc":
         from aita_sim.engine import inproc
 

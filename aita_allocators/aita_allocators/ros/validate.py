@@ -103,6 +103,28 @@ def delivery_problem(msg: Any, roster: int) -> str | None:
     return None
 
 
+_ROBOT_ARRAYS = ("robot_x", "robot_y", "robot_theta", "robot_task", "robot_state", "robot_carrying", "robot_active",
+                 "robot_distance", "robot_switches")
+_RESOURCE_ARRAYS = ("resource_x", "resource_y", "resource_stage")
+
+
+def snapshot_problem(msg: Any, roster: int | None = None) -> str | None:
+    """A WorldSnapshot (live, or read from a bag): one entry per robot (of the roster, when
+    known) and per resource in every array, finite positions, codes in range."""
+    robots = {len(getattr(msg, name)) for name in _ROBOT_ARRAYS}
+    resources = {len(getattr(msg, name)) for name in _RESOURCE_ARRAYS}
+    if len(robots) != 1 or len(resources) != 1:
+        return "robot or resource arrays of different lengths"
+    if roster is not None and robots != {roster}:
+        return f"{robots.pop()} robots, the roster has {roster}"
+    if not all(math.isfinite(float(v)) for name in ("robot_x", "robot_y", "resource_x", "resource_y")
+               for v in getattr(msg, name)):
+        return "position not finite"
+    if any(not NO_TASK <= int(t) < N_TASKS for t in msg.robot_task) or any(int(v) > 3 for v in msg.resource_stage):
+        return "task or stage out of range"
+    return None
+
+
 class Rejections:
     """Counts of dropped messages by reason (logged by the node, never raised)."""
 

@@ -11,6 +11,7 @@ from aita_allocators.ros.validate import (
     delivery_problem,
     report_problem,
     sensing_problem,
+    snapshot_problem,
     status_problem,
 )
 from aita_msgs.msg import RadioDelivery, RobotStatus, WorldSensing
@@ -85,3 +86,16 @@ def test_random_statuses_never_crash_the_check(robot, step, task, state, x, ids,
     valid = (robot < ROSTER and -1 <= task < 3 and state < 5 and math.isfinite(x) and extra == 0
              and (not ids or (max(ids) < ROSTER and len(set(ids)) == len(ids))))
     assert (problem is None) == valid, problem
+
+
+def test_snapshots_of_unequal_arrays_are_named() -> None:
+    from aita_msgs.msg import WorldSnapshot
+
+    good = WorldSnapshot(step=5, robot_x=[0.0] * 3, robot_y=[0.0] * 3, robot_theta=[0.0] * 3, robot_task=[0, 1, -1],
+                         robot_state=[4, 4, 0], robot_carrying=[False] * 3, robot_active=[True] * 3,
+                         robot_distance=[0.0] * 3, robot_switches=[0] * 3, resource_x=[1.0, 2.0],
+                         resource_y=[1.0, 2.0], resource_stage=[0, 3])
+    assert snapshot_problem(good, 3) is None
+    fuzzed = WorldSnapshot(step=5, robot_x=[0.0] * 3, robot_task=[0])
+    assert "different lengths" in snapshot_problem(fuzzed)
+    assert "roster" in snapshot_problem(good, 4)

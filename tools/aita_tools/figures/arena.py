@@ -1,6 +1,7 @@
 """Arena pictures: a snapshot (areas, resources by stage, robots by task) and a GIF of a run."""
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -20,15 +21,27 @@ def _snapshots(bag: Path) -> list[Any]:
     from rosbags.highlevel import AnyReader
 
     from aita_allocators import graph as topics
+    from aita_allocators.ros.validate import snapshot_problem
+    from aita_tools.errors import UserError
 
     out = []
-    with AnyReader([Path(bag)]) as reader:
-        wanted = [c for c in reader.connections if c.topic == topics.SNAPSHOT]
-        for connection, _, raw in reader.messages(connections=wanted):
-            out.append(reader.deserialize(raw, connection.msgtype))
+    try:
+        with AnyReader([Path(bag)]) as reader:
+            wanted = [c for c in reader.connections if c.topic == topics.SNAPSHOT]
+            for connection, stamp, raw in reader.messages(connections=wanted):
+                msg: Any = reader.deserialize(raw, connection.msgtype)
+                problem = snapshot_problem(msg)
+                if problem is not None:
+                    # A bag may hold what a stranger published: name it, draw the others.
+                    print(f"skipped the snapshot at {stamp / 1e9:.1f} s (step {msg.step}): {problem}",
+                          file=sys.stderr)
+                    continue
+                out.append(msg)
+    except UserError:
+        raise
+    except Exception as error:  # noqa: BLE001 - rosbags raises many kinds for a broken or foreign bag
+        raise UserError(f"{bag}: cannot read the bag ({type(error).__name__}: {error})") from None
     if not out:
-        from aita_tools.errors import UserError
-
         raise UserError(f"{bag}: no world snapshots recorded")
     return sorted(out, key=lambda m: m.step)
 
