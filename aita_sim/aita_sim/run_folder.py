@@ -27,10 +27,14 @@ def prepare(out: Path, exp: Experiment) -> Path:
     return out / BAG
 
 
-def write_summary(out: Path, exp: Experiment, engine: str, wall_s: float) -> dict[str, Any]:
-    """Compute the summary from the bag and write summary.json."""
+def write_summary(out: Path, exp: Experiment, engine: str, wall_s: float, interrupted: bool = False
+                  ) -> dict[str, Any]:
+    """Compute the summary from the bag and write summary.json (``interrupted``: of the part
+    of the run that ran before a signal stopped it)."""
     summary = summary_from_bag(Path(out) / BAG, exp.run.target_processed)
     summary.update({"wall_s": round(wall_s, 3), "robots": exp.run.robots, "allocator": exp.run.allocator,
                     "seed": exp.run.seed, "engine": engine})
+    if interrupted:
+        summary["interrupted"] = True
     (Path(out) / SUMMARY).write_text(json.dumps(summary, indent=2))
     return summary

@@ -22,7 +22,8 @@ import yaml
 from aita_allocators import graph
 from aita_allocators.ros import dds
 from aita_sim.ros import control
-from aita_tools.errors import UserError
+from aita_tools.errors import Interrupted, UserError
+from aita_tools.interrupts import StopRequest
 from aita_tools.processes import spawn_python, stop
 from aita_tools.resident_memory import ResidentMemorySampler
 from aita_tools.shm import clean_shm, shm_files
@@ -108,9 +109,12 @@ def _fail(nodes: NodeSet, why: str) -> UserError:
     return UserError(why + ("\n" + "\n".join(tails) if tails else ""))
 
 
-def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float] | None = None) -> float:
+def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float] | None = None,
+            stop_request: StopRequest | None = None) -> float:
     """Run the node set to the end condition; returns the wall time of the stepping. With
-    ``timings``, also fills ``startup_s``: from the first process started to the first step."""
+    ``timings``, also fills ``startup_s``: from the first process started to the first step.
+    When ``stop_request`` gets a signal, every process is stopped (nothing respawned, the bag
+    finalised) and :class:`Interrupted` is raised."""
     from tqdm import tqdm
 
     containment = dds.contain()
@@ -144,11 +148,13 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
         nest_down = False
         silent_since = time.monotonic()
         while True:
+            if stop_request is not None and stop_request.signum is not None:
+                break  # asked to stop: below, every process is stopped and nothing respawned
             if exp.ros.respawn_nest and not nest_down and nodes.processes["nest"].poll() is not None:
                 print(f"nest died (exit code {nodes.processes['nest'].returncode}), respawning it", file=sys.stderr)
                 nodes.launch("nest", NEST_MODULE)
             try:
-                raw = lines.get(timeout=1.0)
+                raw = lines.get(timeout=0.2)
             except queue.Empty:
                 quiet = time.monotonic() - silent_since
                 if stepping and quiet > stall_s:
@@ -188,6 +194,9 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
             elif isinstance(event, control.Finished):
                 wall = event.wall_s
                 bar.update(exp.run.max_steps - bar.n if event.step >= exp.run.max_steps else 0)
+        if stop_request is not None and stop_request.signum is not None:
+            # Ctrl-C in a terminal reaches every process of the group: the world may be gone.
+            raise Interrupted(stop_request.signum)
         code = world.wait()
         if code != 0 or wall is None:
             raise _fail(nodes, f"the world node stopped with exit code {code}")

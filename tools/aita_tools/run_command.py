@@ -9,7 +9,8 @@ from pathlib import Path
 from typing import Any
 
 from aita_tools.config_files import load_experiment
-from aita_tools.errors import UserError
+from aita_tools.errors import Interrupted, UserError
+from aita_tools.interrupts import stop_requests
 
 
 def default_out(exp: Any, engine: str) -> Path:
@@ -30,15 +31,29 @@ def main(args: argparse.Namespace) -> int:
         raise UserError(str(error)) from None
     except OSError as error:
         raise UserError(f"--out {out}: cannot create the run folder ({error.strerror})") from None
-    if args.engine == "inproc":
-        from aita_sim.engine import inproc
+    started = time.perf_counter()
+    interrupted: Interrupted | None = None
+    # SIGINT/SIGTERM stop the run; what ran is kept: the bag is finalised and summarised.
+    with stop_requests(raising=args.engine == "inproc") as stop:
+        try:
+            if args.engine == "inproc":
+                from aita_sim.engine import inproc
 
-        result = inproc.run(exp, bag, progress=not args.quiet)
-        wall = result.wall_s
-    else:
-        from aita_tools.launcher import run_ros
+                wall = inproc.run(exp, bag, progress=not args.quiet).wall_s
+            else:
+                from aita_tools.launcher import run_ros
 
-        wall = run_ros(exp, out, progress=not args.quiet)
+                wall = run_ros(exp, out, progress=not args.quiet, stop_request=stop)
+        except Interrupted as error:
+            interrupted, wall = error, time.perf_counter() - started
+    if interrupted is not None:
+        try:
+            summary = run_folder.write_summary(out, exp, args.engine, wall, interrupted=True)
+        except Exception:  # noqa: BLE001 - stopped before the bag held anything
+            summary = None
+        reached = f" at step {summary['steps']}" if summary else ""
+        print(f"aita run: interrupted{reached}; partial run in {out}", file=sys.stderr)
+        return interrupted.exit_code
     summary = run_folder.write_summary(out, exp, args.engine, wall)
     figure = None
     if not args.no_figures:

@@ -391,3 +391,51 @@ def test_a_bag_cut_by_sigkill_is_recovered(tmp_path: Path, experiment) -> None:
     from aita_tools.shm import clean_shm
 
     clean_shm(before)  # the killed recorder's shared memory
+
+
+@pytest.mark.parametrize("sig, group", [(signal.SIGINT, False), (signal.SIGTERM, False), (signal.SIGINT, True)])
+def test_a_signal_to_the_launcher_stops_the_run_and_keeps_what_ran(tmp_path: Path, sig: int, group: bool) -> None:
+    """SIGINT or SIGTERM to the launcher alone (SIGINT arriving at a launcher started as a
+    background job, which a shell starts with SIGINT ignored), or Ctrl-C to the whole process
+    group: every process stops within 10 s, nothing is respawned, the bag is finalised and
+    summarised with "interrupted"."""
+    out = tmp_path / "ros"
+
+    def as_background_job() -> None:
+        if group:
+            os.setsid()  # a terminal's foreground group of its own, Ctrl-C reaches all of it
+        else:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    launcher = subprocess.Popen([sys.executable, "-m", "aita_tools.cli", "run", "--engine", "ros", "--robots", "6",
+                                 "--steps", "100000", "--set", "run.target_processed=null", "--set",
+                                 "ros.memory_sample_s=0.2", "--quiet", "--no-figures", "--out", str(out)],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=FRESH_ENV,
+                                preexec_fn=as_background_job)
+    try:
+        memory = out / "logs" / "memory.csv"  # its step column follows the world's progress
+        deadline = time.monotonic() + 90
+        while time.monotonic() < deadline and launcher.poll() is None:
+            rows = memory.read_text().splitlines() if memory.is_file() else []
+            if len(rows) > 1 and int(rows[-1].split(",")[1]) >= 200:
+                break
+            time.sleep(0.2)
+        assert launcher.poll() is None, launcher.communicate()[1][-2000:]
+        if group:
+            os.killpg(launcher.pid, sig)
+        else:
+            launcher.send_signal(sig)
+        stopped_at = time.monotonic()
+        stdout, stderr = launcher.communicate(timeout=30)
+    finally:
+        if launcher.poll() is None:
+            launcher.kill()
+    assert time.monotonic() - stopped_at < 10
+    assert launcher.returncode == 128 + sig, stderr[-2000:]
+    last = stderr.strip().splitlines()[-1]
+    assert last.startswith("aita run: interrupted at step ") and last.endswith(f"; partial run in {out}"), stderr
+    assert "respawning" not in stderr and "Traceback" not in stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["interrupted"] is True and summary["steps"] >= 200
+    assert f"at step {summary['steps']};" in last
+    assert processes_mentioning(str(out)) == []
