@@ -40,3 +40,15 @@ def test_broken_files_name_the_file(tmp_path: Path) -> None:
     loop = write(tmp_path / "loop.yaml", "extends: loop.yaml\n")
     with pytest.raises(UserError, match="extends itself"):
         config_files.load(loop)
+
+
+def test_a_config_outside_configs_extends_the_project_default(tmp_path: Path) -> None:
+    mine = write(tmp_path / "mine.yaml", "extends: default.yaml\nrun: {robots: 7}\n")
+    data = config_files.load(mine)
+    assert data["run"]["robots"] == 7 and "radio" in data
+
+
+def test_a_missing_base_names_the_file_that_extends(tmp_path: Path) -> None:
+    mine = write(tmp_path / "mine.yaml", "extends: nowhere.yaml\n")
+    with pytest.raises(UserError, match=r"mine.yaml: extends 'nowhere.yaml', found neither next to it"):
+        config_files.load(mine)

@@ -13,7 +13,7 @@ import yaml
 from aita_allocators.core.typed_config import ConfigError
 from aita_sim.config import Experiment, experiment_from_mapping
 from aita_tools.errors import UserError
-from aita_tools.paths import config_path
+from aita_tools.paths import CONFIG_DIR, config_path
 
 
 def _merge(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
@@ -47,7 +47,13 @@ def load(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict[str, Any]:
         return data
     if not isinstance(base_name, str):
         raise UserError(f"{path}: extends: must be a file name")
-    base = load(path.parent / base_name, _seen + (resolved,))
+    # Next to the extending file first, then among the project's configs.
+    base_path = path.parent / base_name
+    if not base_path.is_file():
+        base_path = config_path(base_name)
+    if not base_path.is_file():
+        raise UserError(f"{path}: extends {base_name!r}, found neither next to it nor in {CONFIG_DIR}")
+    base = load(base_path, _seen + (resolved,))
     return _merge(base, data)
 
 

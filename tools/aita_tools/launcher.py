@@ -21,6 +21,7 @@ import yaml
 
 from aita_allocators import graph
 from aita_allocators.ros import dds
+from aita_sim.engine.progress import RunProgress
 from aita_sim.ros import control
 from aita_tools.errors import Interrupted, UserError
 from aita_tools.interrupts import StopRequest
@@ -115,8 +116,6 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
     ``timings``, also fills ``startup_s``: from the first process started to the first step.
     When ``stop_request`` gets a signal, every process is stopped (nothing respawned, the bag
     finalised) and :class:`Interrupted` is raised."""
-    from tqdm import tqdm
-
     containment = dds.contain()
     (Path(out) / "ros_domain").write_text(f"{containment.domain_id}\n")
     print(f"ROS domain {containment.domain_id}: inspect the live run with 'aita node list --run {out}'",
@@ -125,8 +124,7 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
     started = time.perf_counter()
     nodes = start(exp, Path(out))
     world = nodes.processes["world"]
-    bar = tqdm(total=exp.run.max_steps, unit="step", desc=f"ros {exp.run.allocator} x{exp.run.robots}",
-               disable=not progress, smoothing=0.1)
+    bar = RunProgress(exp, f"ros {exp.run.allocator} x{exp.run.robots}", enabled=progress)
     wall = None
     lines: queue.Queue[bytes | None] = queue.Queue()
     reached = [0]  # the world's last reported step (a disabled tqdm bar does not count)
@@ -172,8 +170,7 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
                     timings["startup_s"] = time.perf_counter() - started
             elif isinstance(event, control.Progress):
                 reached[0] = event.step
-                bar.update(event.step - bar.n)
-                bar.set_postfix(processed=event.processed, refresh=False)
+                bar.update(event.step, event.processed)
             elif isinstance(event, control.RobotsFailed):
                 # faults.fail_at: the robots break down for real, their processes killed.
                 for robot in event.robots:
@@ -193,7 +190,7 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
                 nodes.tell_world(control.NEST_RESPAWNED)
             elif isinstance(event, control.Finished):
                 wall = event.wall_s
-                bar.update(exp.run.max_steps - bar.n if event.step >= exp.run.max_steps else 0)
+                bar.update(event.step, event.processed)
         if stop_request is not None and stop_request.signum is not None:
             # Ctrl-C in a terminal reaches every process of the group: the world may be gone.
             raise Interrupted(stop_request.signum)

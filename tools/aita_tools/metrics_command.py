@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 import yaml
@@ -26,6 +27,7 @@ def main(args: argparse.Namespace) -> int:
         summary = metrics_from_bag(bag, out, target)
     except BagError as error:
         raise UserError(str(error)) from None
+    # stdout is the JSON alone (for jq and scripts); where the files went is for the reader.
     print(json.dumps(summary, indent=2))
-    print(f"metrics: {out}")
+    print(f"metrics: {out}", file=sys.stderr)
     return 0

@@ -22,6 +22,7 @@ from aita_allocators.algorithms.information_centre import Reports
 from aita_allocators.core.interface import Context, Inbox, NestReply, Observation
 from aita_allocators.core.random import CounterRandom
 from aita_sim.config import Experiment
+from aita_sim.engine.progress import RunProgress
 from aita_sim.nest import exchange
 from aita_sim.radio import Medium, RadioCounts
 from aita_sim.schedule import NestEvent, Schedule
@@ -121,12 +122,9 @@ class Simulation:
 
 def run(exp: Experiment, bag: Path | None, progress: bool = True, on_step: StepHook | None = None) -> RunResult:
     """Run to the end condition, recording into ``bag`` (a folder) unless it is None."""
-    from tqdm import tqdm
-
     sim = Simulation(exp)
     started = time.perf_counter()
-    bar = tqdm(total=exp.run.max_steps, unit="step", desc=f"{exp.run.allocator} x{exp.run.robots}",
-               disable=not progress, smoothing=0.1)
+    bar = RunProgress(exp, f"{exp.run.allocator} x{exp.run.robots}", enabled=progress)
     recorder_cm: Any = None
     if bag is not None:
         from aita_sim.engine.step_recorder import StepRecorder
@@ -139,8 +137,8 @@ def run(exp: Experiment, bag: Path | None, progress: bool = True, on_step: StepH
             if on_step is not None:
                 on_step(sim.world.state.step, sim.world)
             if sim.world.state.step % 100 == 0:
-                bar.update(100)
-                bar.set_postfix(processed=sim.world.processed(), refresh=False)
+                bar.update(sim.world.state.step, sim.world.processed())
+        bar.update(sim.world.state.step, sim.world.processed())
         if recorder is not None:
             recorder.world(sim.world, sim.true_demand(), force_snapshot=True)
     finally:
