@@ -23,10 +23,10 @@ from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.validate import Rejections, report_problem
 from aita_msgs.msg import DemandSupply, RadioStats, WorldSensing
 from aita_msgs.srv import Report
-from aita_sim.config import load_experiment_file
 from aita_sim.nest import exchange
 from aita_sim.radio import Medium
 from aita_sim.recording import messages
+from aita_sim.ros.parameters import declared_experiment
 
 
 class NestNode(Node):
@@ -34,8 +34,7 @@ class NestNode(Node):
 
     def __init__(self, config_file: str) -> None:
         super().__init__("nest")
-        self.declare_parameter("config_file", config_file)
-        exp = load_experiment_file(str(self.get_parameter("config_file").value))
+        exp = declared_experiment(self, config_file)
         self.exp = exp
         rng = CounterRandom(exp.run.seed)
         context = Context(roster=exp.run.robots, demand=exp.demand, gone_after=exp.run.gone_after, rng=rng)

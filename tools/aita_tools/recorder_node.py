@@ -22,8 +22,8 @@ from aita_allocators.algorithms import uses_nest
 from aita_allocators.ros import qos
 from aita_allocators.ros.runtime import message_class, node_main
 from aita_allocators.ros.validate import Rejections, snapshot_problem, status_problem
-from aita_sim.config import load_experiment_file
 from aita_sim.recording.bag import BagWriter
+from aita_sim.ros.parameters import declared_experiment
 
 _STEP = struct.Struct("<I")  # `step` is the first field of every aita_msgs message recorded
 
@@ -44,9 +44,8 @@ class RecorderNode(Node):
 
     def __init__(self, config_file: str, bag: str) -> None:
         super().__init__("recorder")
-        self.declare_parameter("config_file", config_file)
         self.declare_parameter("bag", bag)
-        exp = load_experiment_file(str(self.get_parameter("config_file").value))
+        exp = declared_experiment(self, config_file)
         self.dt_ns = int(round(exp.run.dt * 1e9))
         self.status_every = exp.record.status_every
         topics = graph.recorded_topics(exp.run.robots, uses_nest(exp.run.allocator))

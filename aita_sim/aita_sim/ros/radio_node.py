@@ -23,9 +23,9 @@ from aita_allocators.ros.convert import sequence
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.validate import Rejections, status_problem
 from aita_msgs.msg import RadioDelivery, RadioStats, RobotStatus, RobotStatuses, WorldSensing
-from aita_sim.config import load_experiment_file
 from aita_sim.radio import Medium
 from aita_sim.recording import messages
+from aita_sim.ros.parameters import declared_experiment
 
 
 class RadioNode(Node):
@@ -33,8 +33,7 @@ class RadioNode(Node):
 
     def __init__(self, config_file: str) -> None:
         super().__init__("radio")
-        self.declare_parameter("config_file", config_file)
-        exp = load_experiment_file(str(self.get_parameter("config_file").value))
+        exp = declared_experiment(self, config_file)
         self.exp = exp
         self.n = exp.run.robots
         self.medium = Medium(exp.radio, CounterRandom(exp.run.seed))

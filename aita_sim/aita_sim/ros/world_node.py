@@ -40,9 +40,9 @@ from aita_allocators.ros import qos
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.validate import Rejections, assignment_problem, status_problem
 from aita_msgs.msg import DemandSupply, RobotStatus, RobotStatuses, WorldSensing, WorldSnapshot, WorldStep
-from aita_sim.config import load_experiment_file
 from aita_sim.recording import messages
 from aita_sim.ros import control
+from aita_sim.ros.parameters import declared_experiment
 from aita_sim.ros.viewers import poses_and_markers
 from aita_sim.schedule import NestEvent, Schedule
 from aita_sim.world.model import World
@@ -53,8 +53,7 @@ class WorldNode(Node):
 
     def __init__(self, config_file: str) -> None:
         super().__init__("world")
-        self.declare_parameter("config_file", config_file)
-        exp = load_experiment_file(str(self.get_parameter("config_file").value))
+        exp = declared_experiment(self, config_file)
         self.exp = exp
         self.schedule = Schedule(exp)
         self.viewer_every = exp.ros.viewer_every

@@ -117,12 +117,20 @@ def _first_seed(members: list[dict[str, Any]]) -> dict[str, Any]:
     return min(members, key=lambda r: int(r["seed"]))
 
 
-def labour_stacks(runs: list[dict[str, Any]], out: Path, dt: float) -> Path:
-    """Robots idle and per task over time (one run per allocator, the lowest seed)."""
+def _panel_per_allocator(runs: list[dict[str, Any]]) -> tuple[Any, list[tuple[Any, str, dict[str, Any]]]]:
+    """A figure with one panel per allocator of the first setting, each with its lowest seed's run."""
     by_alloc = _groups([r for r in runs if r["setting"] == runs[0]["setting"]], "allocator")
     fig, axes = plt.subplots(len(by_alloc), 1, figsize=(9, 2.4 * len(by_alloc)), squeeze=False, sharex=True)
-    for axis, (allocator, members) in zip(axes[:, 0], sorted(by_alloc.items())):
-        labour = _first_seed(members)["labour"]
+    panels = [(axis, allocator, _first_seed(members))
+              for axis, (allocator, members) in zip(axes[:, 0], sorted(by_alloc.items()))]
+    return fig, panels
+
+
+def labour_stacks(runs: list[dict[str, Any]], out: Path, dt: float) -> Path:
+    """Robots idle and per task over time (one run per allocator, the lowest seed)."""
+    fig, panels = _panel_per_allocator(runs)
+    for axis, allocator, run in panels:
+        labour = run["labour"]
         t = labour["step"] * dt
         layers = [labour["task_foraging"], labour["task_nest_processing"], labour["task_cleaning"], labour["idle"]]
         axis.stackplot(t, layers, colors=[*TASK_COLOURS, IDLE_COLOUR], alpha=0.85,
@@ -130,16 +138,15 @@ def labour_stacks(runs: list[dict[str, Any]], out: Path, dt: float) -> Path:
         axis.set_ylabel("robots")
         axis.set_title(f"{allocator}: labour distribution ({runs[0]['setting']})", fontsize=9)
         axis.legend(fontsize=7, loc="upper right")
-    axes[-1, 0].set_xlabel("simulated time (s)")
+    panels[-1][0].set_xlabel("simulated time (s)")
     return _save(fig, out / "labour.png")
 
 
 def demand_vs_workers(runs: list[dict[str, Any]], out: Path, dt: float) -> Path:
     """Demand per task against robots working on it (one run per allocator)."""
-    by_alloc = _groups([r for r in runs if r["setting"] == runs[0]["setting"]], "allocator")
-    fig, axes = plt.subplots(len(by_alloc), 1, figsize=(9, 2.4 * len(by_alloc)), squeeze=False, sharex=True)
-    for axis, (allocator, members) in zip(axes[:, 0], sorted(by_alloc.items())):
-        series = _first_seed(members)["series"]
+    fig, panels = _panel_per_allocator(runs)
+    for axis, allocator, run in panels:
+        series = run["series"]
         t = series["step"] * dt
         for k, name in enumerate(("foraging", "nest_processing", "cleaning")):
             axis.plot(t, series[f"demand_{name}"], color=TASK_COLOURS[k], lw=1, label=f"demand {TASK_LABELS[k]}")
@@ -149,7 +156,7 @@ def demand_vs_workers(runs: list[dict[str, Any]], out: Path, dt: float) -> Path:
         axis.set_ylim(bottom=min(0, axis.get_ylim()[0]))
         axis.set_title(f"{allocator}: demand (solid) vs robots working (dashed)", fontsize=9)
         axis.legend(fontsize=6, ncol=3, loc="upper right")
-    axes[-1, 0].set_xlabel("simulated time (s)")
+    panels[-1][0].set_xlabel("simulated time (s)")
     return _save(fig, out / "demand_vs_workers.png")
 
 
