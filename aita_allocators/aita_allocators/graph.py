@@ -32,6 +32,8 @@ gets the latest one.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 CLOCK = "/clock"
 SENSING = "/world/sensing"
 STATUSES = "/robots/status"
@@ -89,3 +91,22 @@ def robot_groups(robots: int, per_process: int, alone: tuple[int, ...] = ()) -> 
     single = sorted(set(alone))
     others = [r for r in range(robots) if r not in single]
     return [[r] for r in single] + [others[i:i + per_process] for i in range(0, len(others), per_process)]
+
+
+@dataclass(frozen=True)
+class TopicQos:
+    """A topic's QoS in words (the profiles are built in :mod:`aita_allocators.ros.qos`; the bag
+    records these as each topic's offered QoS, so a replay offers what the run did)."""
+
+    reliable: bool
+    transient_local: bool
+    depth: int
+
+
+def recorded_qos(topic: str) -> TopicQos:
+    """The QoS the run's publishers offer on a recorded topic."""
+    if topic == SNAPSHOT:
+        return TopicQos(reliable=True, transient_local=True, depth=1)
+    if topic == RADIO_STATS or topic.endswith("/status"):
+        return TopicQos(reliable=True, transient_local=False, depth=100)
+    return TopicQos(reliable=True, transient_local=False, depth=10)

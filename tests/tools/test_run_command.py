@@ -68,3 +68,23 @@ def test_a_bag_of_an_older_layout_is_named_and_not_replayed(tmp_path: Path) -> N
     assert played.returncode == 2 and "recorded in bag format 1" in played.stderr
     assert len(played.stderr.strip().splitlines()) == 1
     assert aita("metrics", str(out)).returncode == 0
+
+
+def test_bags_carry_each_topics_qos_and_the_ros_distro(tmp_path: Path) -> None:
+    """As rosbag2 writes them: a replay offers the snapshot transient local, as the run did."""
+    import yaml
+    from mcap.reader import make_reader
+
+    out = tmp_path / "run"
+    assert aita("run", "--engine", "inproc", "--robots", "3", "--steps", "30", "--set", "run.target_processed=null",
+                "--out", str(out), "--quiet", "--no-figures").returncode == 0
+    info = yaml.safe_load((out / "bag" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert info["ros_distro"] == "jazzy"
+    qos = {t["topic_metadata"]["name"]: t["topic_metadata"]["offered_qos_profiles"][0]
+           for t in info["topics_with_message_count"]}
+    assert qos["/world/snapshot"]["durability"] == "transient_local" and qos["/world/snapshot"]["depth"] == 1
+    assert qos["/clock"]["durability"] == "volatile" and qos["/robot_0/status"]["reliability"] == "reliable"
+    with next((out / "bag").glob("*.mcap")).open("rb") as stream:
+        channels = make_reader(stream).get_summary().channels.values()
+    snapshot = next(c for c in channels if c.topic == "/world/snapshot")
+    assert "transient_local" in snapshot.metadata["offered_qos_profiles"]

@@ -15,7 +15,7 @@ def bag_recover(args: argparse.Namespace) -> int:
     from mcap.stream_reader import StreamReader
     from rosbags.rosbag2 import StoragePlugin, Writer
 
-    from aita_sim.recording.bag import BAG_FORMAT, BAG_FORMAT_KEY, typestore
+    from aita_sim.recording.bag import BAG_FORMAT, BAG_FORMAT_KEY, offered_qos, set_ros_distro, typestore
 
     folder = Path(args.bag)
     if (folder / "bag").is_dir():
@@ -48,10 +48,12 @@ def bag_recover(args: argparse.Namespace) -> int:
     # The cut bag was written by this version's recorder: its messages are today's layout.
     writer.set_custom_data(BAG_FORMAT_KEY, BAG_FORMAT)
     with writer:
-        connections = {cid: writer.add_connection(topic, msgtype, typestore=store)
+        connections = {cid: writer.add_connection(topic, msgtype, typestore=store,
+                                                  offered_qos_profiles=[offered_qos(topic)])
                        for cid, (topic, msgtype) in channels.items()}
         for cid, stamp, data in sorted(messages, key=lambda m: m[1]):
             writer.write(connections[cid], stamp, data)
+    set_ros_distro(out)
     print(f"recovered {len(messages)} messages on {len(channels)} topics into {out}"
           + (f" (the file ends in a cut record: {cut})" if cut else ""))
     return 0

@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from pathlib import Path
 
-from rosbags.interfaces import Connection
+from rosbags.interfaces import Connection, Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
@@ -18,6 +18,7 @@ from rosbags.typesys.store import Typestore
 # (bags without the key are format 1). Written in metadata.yaml's custom_data.
 BAG_FORMAT = "2"
 BAG_FORMAT_KEY = "aita_bag_format"
+ROS_DISTRO = "jazzy"
 
 MSG_NAMES = ("Assignment", "RobotStatus", "RobotStatuses", "WorldSensing", "RadioDelivery", "RadioStats",
              "DemandSupply", "WorldSnapshot", "WorldStep")
@@ -58,7 +59,8 @@ class BagWriter:
         self._writer.set_custom_data(BAG_FORMAT_KEY, BAG_FORMAT)
         self._writer.open()
         for topic, msgtype in self._topics.items():
-            self._connections[topic] = self._writer.add_connection(topic, msgtype, typestore=self._store)
+            self._connections[topic] = self._writer.add_connection(topic, msgtype, typestore=self._store,
+                                                                   offered_qos_profiles=[offered_qos(topic)])
         return self
 
     def write(self, topic: str, stamp_ns: int, data: bytes) -> None:
@@ -68,6 +70,7 @@ class BagWriter:
 
     def __exit__(self, *exc: object) -> None:
         self._writer.close()
+        set_ros_distro(self.path)
 
 
 def bag_format(folder: Path) -> str:
@@ -77,3 +80,24 @@ def bag_format(folder: Path) -> str:
     meta = yaml.safe_load((Path(folder) / "metadata.yaml").read_text()) or {}
     custom = (meta.get("rosbag2_bagfile_information") or {}).get("custom_data") or {}
     return str(custom.get(BAG_FORMAT_KEY, "1"))
+
+
+def offered_qos(topic: str) -> Qos:
+    """The rosbag2 QoS record of a recorded topic, as ``ros2 bag record`` would store it."""
+    from aita_allocators.graph import recorded_qos
+
+    q = recorded_qos(topic)
+    never = QosTime(0, 0)
+    return Qos(history=QosHistory.KEEP_LAST, depth=q.depth,
+               reliability=QosReliability.RELIABLE if q.reliable else QosReliability.BEST_EFFORT,
+               durability=QosDurability.TRANSIENT_LOCAL if q.transient_local else QosDurability.VOLATILE,
+               deadline=never, lifespan=never, liveliness=QosLiveliness.AUTOMATIC, liveliness_lease_duration=never,
+               avoid_ros_namespace_conventions=False)
+
+
+def set_ros_distro(folder: Path, distro: str = ROS_DISTRO) -> None:
+    """Name the ROS distribution whose message definitions the bag holds (the writer says
+    "rosbags"; a bag of this platform is Jazzy's)."""
+    meta = Path(folder) / "metadata.yaml"
+    text = meta.read_text()
+    meta.write_text(text.replace("ros_distro: rosbags", f"ros_distro: {distro}", 1))
