@@ -13,8 +13,8 @@ profiles themselves are in :mod:`aita_allocators.ros.qos`; this module imports n
 | /world/demand_supply | aita_msgs/DemandSupply | world -> recorder | reliable, depth 10 |
 | /world/snapshot | aita_msgs/WorldSnapshot | world -> recorder, viewers | reliable + transient local, depth 1 |
 | /nest/demand_supply | aita_msgs/DemandSupply | nest -> recorder | reliable, depth 10 |
-| /world/poses | geometry_msgs/PoseArray | world -> RViz, Foxglove | best effort, depth 1 |
-| /world/markers | visualization_msgs/MarkerArray | world -> RViz, Foxglove | best effort, depth 1 |
+| /world/poses | geometry_msgs/PoseArray | world -> RViz, Foxglove; bag: beside each snapshot | best effort, depth 1 |
+| /world/markers | visualization_msgs/MarkerArray | world -> viewers; bag: beside each snapshot | best effort, depth 1 |
 | /nest/report (service) | aita_msgs/srv/Report | robots -> nest | services default |
 | /nest/ready | std_msgs/UInt32 (the nest's PID) | nest -> world | reliable + transient local, depth 1 |
 
@@ -58,6 +58,10 @@ DEMAND_SUPPLY_TYPE = "aita_msgs/msg/DemandSupply"
 RADIO_STATS_TYPE = "aita_msgs/msg/RadioStats"
 STATUS_TYPE = "aita_msgs/msg/RobotStatus"
 STATUSES_TYPE = "aita_msgs/msg/RobotStatuses"
+POSES_TYPE = "geometry_msgs/msg/PoseArray"
+MARKERS_TYPE = "visualization_msgs/msg/MarkerArray"
+# Topics a recorder builds from each snapshot instead of subscribing to them.
+FROM_SNAPSHOT = (POSES, MARKERS)
 
 def robot_namespace(robot: int) -> str:
     """One namespace per robot."""
@@ -77,7 +81,7 @@ def status_topic(robot: int) -> str:
 def recorded_topics(robots: int, uses_nest: bool) -> dict[str, str]:
     """Topic -> type of everything a run's bag holds."""
     topics = {CLOCK: CLOCK_TYPE, SNAPSHOT: SNAPSHOT_TYPE, DEMAND_SUPPLY: DEMAND_SUPPLY_TYPE,
-              RADIO_STATS: RADIO_STATS_TYPE}
+              RADIO_STATS: RADIO_STATS_TYPE, POSES: POSES_TYPE, MARKERS: MARKERS_TYPE}
     if uses_nest:
         topics[NEST_VIEW] = DEMAND_SUPPLY_TYPE
     for robot in range(robots):
@@ -107,6 +111,8 @@ def recorded_qos(topic: str) -> TopicQos:
     """The QoS the run's publishers offer on a recorded topic."""
     if topic == SNAPSHOT:
         return TopicQos(reliable=True, transient_local=True, depth=1)
+    if topic in (POSES, MARKERS):
+        return TopicQos(reliable=False, transient_local=False, depth=1)
     if topic == RADIO_STATS or topic.endswith("/status"):
         return TopicQos(reliable=True, transient_local=False, depth=100)
     return TopicQos(reliable=True, transient_local=False, depth=10)

@@ -88,3 +88,24 @@ def test_bags_carry_each_topics_qos_and_the_ros_distro(tmp_path: Path) -> None:
         channels = make_reader(stream).get_summary().channels.values()
     snapshot = next(c for c in channels if c.topic == "/world/snapshot")
     assert "transient_local" in snapshot.metadata["offered_qos_profiles"]
+
+
+def test_bags_show_the_arena_to_a_replay(tmp_path: Path) -> None:
+    """Beside every snapshot the bag holds the viewers' poses and markers (robots, walls, nest
+    areas, resources by stage), so Foxglove's or RViz's 3D panel shows the arena on replay."""
+    from rosbags.highlevel import AnyReader
+
+    out = tmp_path / "run"
+    assert aita("run", "--engine", "inproc", "--robots", "4", "--steps", "100", "--set", "run.target_processed=null",
+                "--set", "record.snapshot_every=50", "--out", str(out), "--quiet", "--no-figures").returncode == 0
+    with AnyReader([out / "bag"]) as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+        markers = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages()
+                   if c.topic == "/world/markers"]
+    assert counts["/world/poses"] == counts["/world/markers"] == counts["/world/snapshot"] == 3  # 0, 50, the end
+    last = markers[-1]
+    spaces = {m.ns for m in last.markers}
+    assert spaces == {"robots", "arena", "nest areas", "resources"}
+    assert sum(m.ns == "robots" for m in last.markers) == 4
+    cloud = next(m for m in last.markers if m.ns == "resources")
+    assert len(cloud.points) == len(cloud.colors) == 2000 and last.markers[0].header.frame_id == "arena"

@@ -23,7 +23,9 @@ from aita_allocators.ros import qos
 from aita_allocators.ros.runtime import message_class, node_main
 from aita_allocators.ros.validate import Rejections, snapshot_problem, status_problem
 from aita_sim.recording.bag import BagWriter
+from aita_sim.ros import viewers
 from aita_sim.ros.parameters import declared_experiment
+from aita_sim.world.arena import Arena
 
 _STEP = struct.Struct("<I")  # `step` is the first field of every aita_msgs message recorded
 
@@ -47,6 +49,8 @@ class RecorderNode(Node):
         self.declare_parameter("bag", bag)
         exp = declared_experiment(self, config_file)
         self.dt_ns = int(round(exp.run.dt * 1e9))
+        self.robot_radius = exp.world.robot.radius
+        self.arena = Arena.from_params(exp.world.arena)
         self.status_every = exp.record.status_every
         topics = graph.recorded_topics(exp.run.robots, uses_nest(exp.run.allocator))
         from aita_allocators.algorithms import available
@@ -69,7 +73,7 @@ class RecorderNode(Node):
         self.latest: dict[str, int] = {}
         self.closed = False
         for topic, type_name in topics.items():
-            if type_name != graph.STATUS_TYPE:  # statuses arrive batched, below
+            if type_name != graph.STATUS_TYPE and topic not in graph.FROM_SNAPSHOT:  # those: below
                 self.create_subscription(message_class(type_name), topic, self._callback(topic, type_name),
                                          qos.RECORDER, raw=True)
         self.create_subscription(message_class(graph.STATUSES_TYPE), graph.STATUSES, self._on_statuses, qos.RECORDER,
@@ -104,6 +108,8 @@ class RecorderNode(Node):
                     self.rejected.drop(topic, problem)
                     return
             self._write(topic, step_of(data), data, once)
+            if snapshot_cls is not None:
+                self._write_viewers(data, snapshot_cls)
 
         return write
 
@@ -118,6 +124,17 @@ class RecorderNode(Node):
         self.latest[topic] = max(step, self.latest.get(topic, -1))
         if self.final_step is not None:
             self._maybe_close()
+
+    def _write_viewers(self, data: bytes, snapshot_cls: Any) -> None:
+        """Beside each snapshot, the viewers' poses and markers built from it (a replay in
+        Foxglove or RViz shows the arena; the in-process recorder writes the same)."""
+        from rclpy.serialization import deserialize_message, serialize_message
+
+        snapshot = deserialize_message(data, snapshot_cls)
+        poses, markers = viewers.from_snapshot(snapshot, self.dt_ns / 1e9, self.robot_radius, self.arena)
+        step = int(snapshot.step)
+        self._write(graph.POSES, step, serialize_message(poses), True)
+        self._write(graph.MARKERS, step, serialize_message(markers), True)
 
     def _on_statuses(self, data: bytes) -> None:
         """A robot process's statuses of a step: at the decimation, each live robot's status

@@ -14,6 +14,7 @@ from aita_sim.config import Experiment
 from aita_sim.radio import RadioCounts
 from aita_sim.recording import messages
 from aita_sim.recording.bag import BagWriter
+from aita_sim.ros import viewers
 from aita_sim.world.model import World
 
 
@@ -44,7 +45,12 @@ class StepRecorder:
         self._write(topics.DEMAND_SUPPLY, step,
                     messages.demand_supply(step, self.dt, demand, world.supply(), world.processed()))
         if force_snapshot or step % self.exp.record.snapshot_every == 0:
-            self._write(topics.SNAPSHOT, step, messages.snapshot(world.state, self.dt))
+            snapshot = messages.snapshot(world.state, self.dt)
+            self._write(topics.SNAPSHOT, step, snapshot)
+            # As the ROS recorder does: the viewers' poses and markers, built from the snapshot.
+            poses, markers = viewers.from_snapshot(snapshot, self.dt, self.exp.world.robot.radius, world.arena)
+            self._write(topics.POSES, step, poses)
+            self._write(topics.MARKERS, step, markers)
 
     def radio(self, step: int, counts: RadioCounts) -> None:
         """The radio's counts of a step."""

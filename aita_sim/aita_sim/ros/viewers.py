@@ -1,37 +1,101 @@
-"""The viewers' topics (RViz, Foxglove): every robot's pose and a coloured cylinder per robot,
-built from the world's state; the world node publishes them at ``ros.viewer_every``."""
+"""The viewers' topics (RViz, Foxglove): every robot's pose, and markers for the arena (its
+walls and nest areas), the robots (a cylinder each, coloured by the task it works on) and the
+resources (one point cloud coloured by stage). The world node publishes them live at
+``ros.viewer_every``; the recorders write them into the bag beside every snapshot, built from
+the snapshot, so a replay in Foxglove or RViz shows the arena."""
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
-from geometry_msgs.msg import Pose, PoseArray
+from geometry_msgs.msg import Point, Pose, PoseArray
+from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
 from aita_allocators.core.vocabulary import is_working
-from aita_sim.palette import robot_rgb
+from aita_sim.palette import AREA_COLOURS, STAGE_COLOURS, rgb, robot_rgb
 from aita_sim.recording import messages
-from aita_sim.world.model import WorldState
+from aita_sim.world.arena import Arena
 
 FRAME = "arena"
+_AREA_CODES = {"dump": 1, "transit": 2, "waste": 3}
 
 
-def poses_and_markers(s: WorldState, dt: float, robot_radius: float) -> tuple[PoseArray, MarkerArray]:
-    """The poses of every robot and one marker per robot, coloured by the task it works on."""
+def _pose(x: float, y: float, theta: float) -> Pose:
+    pose = Pose()
+    pose.position.x, pose.position.y = float(x), float(y)
+    pose.orientation.z, pose.orientation.w = float(np.sin(theta / 2)), float(np.cos(theta / 2))
+    return pose
+
+
+def _colour(colour: str, alpha: float = 1.0) -> ColorRGBA:
+    r, g, b = rgb(colour)
+    return ColorRGBA(r=r, g=g, b=b, a=alpha)
+
+
+def poses_and_markers(step: int, dt: float, robot_radius: float, x: np.ndarray, y: np.ndarray, theta: np.ndarray,
+                      task: np.ndarray, state: np.ndarray, active: np.ndarray, arena: Arena | None = None,
+                      resources: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+                      ) -> tuple[PoseArray, MarkerArray]:
+    """Robot poses and markers at ``step``: robots always; the arena and the resources
+    (x, y, stage) when given."""
     poses = PoseArray()
     poses.header.frame_id = FRAME
-    poses.header.stamp = messages.sim_time(s.step, dt)
+    poses.header.stamp = messages.sim_time(step, dt)
     markers = MarkerArray()
-    working = is_working(s.state) & (s.task >= 0)
-    for i in range(s.pos.shape[0]):
-        pose = Pose()
-        pose.position.x, pose.position.y = float(s.pos[i, 0]), float(s.pos[i, 1])
-        pose.orientation.z, pose.orientation.w = float(np.sin(s.heading[i] / 2)), float(np.cos(s.heading[i] / 2))
+    working = is_working(np.asarray(state)) & (np.asarray(task) >= 0)
+    for i in range(len(x)):
+        pose = _pose(x[i], y[i], theta[i])
         poses.poses.append(pose)
-        marker = Marker(id=i, type=Marker.CYLINDER, action=Marker.ADD, ns="robots")
+        marker = Marker(id=i, type=Marker.CYLINDER, action=Marker.ADD if active[i] else Marker.DELETE, ns="robots")
         marker.header = poses.header
         marker.pose = pose
         marker.scale.x = marker.scale.y = 2 * robot_radius
         marker.scale.z = 0.05
-        r, g, b = robot_rgb(int(s.task[i]), bool(working[i]))
-        marker.color.r, marker.color.g, marker.color.b, marker.color.a = r, g, b, 1.0
+        r, g, b = robot_rgb(int(task[i]), bool(working[i]))
+        marker.color = ColorRGBA(r=r, g=g, b=b, a=1.0)
         markers.markers.append(marker)
+    if arena is not None:
+        markers.markers.extend(_arena_markers(arena, poses.header))
+    if resources is not None:
+        markers.markers.append(_resource_marker(*resources, header=poses.header))
     return poses, markers
+
+
+def _arena_markers(arena: Arena, header: Any) -> list[Marker]:
+    walls = Marker(id=0, type=Marker.LINE_STRIP, action=Marker.ADD, ns="arena", header=header)
+    w, h = arena.half_width, arena.half_height
+    walls.points = [Point(x=float(px), y=float(py)) for px, py in ((-w, -h), (w, -h), (w, h), (-w, h), (-w, -h))]
+    walls.scale.x = 0.03
+    walls.color = ColorRGBA(r=0.0, g=0.0, b=0.0, a=1.0)
+    walls.pose.orientation.w = 1.0
+    out = [walls]
+    for name, code in _AREA_CODES.items():
+        x0, y0, x1, y1 = (float(v) for v in arena.areas[code])
+        area = Marker(id=code, type=Marker.CUBE, action=Marker.ADD, ns="nest areas", header=header)
+        area.pose.position.x, area.pose.position.y, area.pose.position.z = (x0 + x1) / 2, (y0 + y1) / 2, -0.01
+        area.pose.orientation.w = 1.0
+        area.scale.x, area.scale.y, area.scale.z = x1 - x0, y1 - y0, 0.01
+        area.color = _colour(AREA_COLOURS[name], 0.6)
+        out.append(area)
+    return out
+
+
+def _resource_marker(x: np.ndarray, y: np.ndarray, stage: np.ndarray, header: Any) -> Marker:
+    marker = Marker(id=0, type=Marker.POINTS, action=Marker.ADD, ns="resources", header=header)
+    marker.pose.orientation.w = 1.0
+    marker.scale.x = marker.scale.y = 0.04
+    palette = [_colour(c) for c in STAGE_COLOURS]
+    marker.points = [Point(x=float(px), y=float(py)) for px, py in zip(x, y)]
+    marker.colors = [palette[int(s)] for s in stage]
+    return marker
+
+
+def from_snapshot(snapshot: Any, dt: float, robot_radius: float, arena: Arena) -> tuple[PoseArray, MarkerArray]:
+    """The viewers' messages of a WorldSnapshot (what the bag shows beside each snapshot)."""
+    return poses_and_markers(int(snapshot.step), dt, robot_radius, np.asarray(snapshot.robot_x),
+                             np.asarray(snapshot.robot_y), np.asarray(snapshot.robot_theta),
+                             np.asarray(snapshot.robot_task), np.asarray(snapshot.robot_state),
+                             np.asarray(snapshot.robot_active, bool), arena,
+                             (np.asarray(snapshot.resource_x), np.asarray(snapshot.resource_y),
+                              np.asarray(snapshot.resource_stage)))

@@ -175,7 +175,7 @@ class WorldNode(Node):
         self.demand_pub.publish(messages.demand_supply(k, self.dt, demand, w.supply(), w.processed()))
         if k % self.exp.record.snapshot_every == 0:
             self.snapshot_pub.publish(messages.snapshot(s, self.dt))
-        if k % self.viewer_every == 0:
+        if k % self.viewer_every == 0 or k % self.exp.record.snapshot_every == 0:
             self._publish_viewers()
         self.answers.clear()
         self._send_sensing()
@@ -259,7 +259,12 @@ class WorldNode(Node):
     # -------------------------------------------------------------------- viewers (RViz, Foxglove)
 
     def _publish_viewers(self) -> None:
-        poses, markers = poses_and_markers(self.world.state, self.dt, self.exp.world.robot.radius)
+        s = self.world.state
+        # The resources' point cloud (2,000 points) only with the snapshots: it is the costly part.
+        resources = (s.res_pos[:, 0], s.res_pos[:, 1], s.res_stage) if s.step % self.exp.record.snapshot_every == 0 \
+            else None
+        poses, markers = poses_and_markers(s.step, self.dt, self.exp.world.robot.radius, s.pos[:, 0], s.pos[:, 1],
+                                           s.heading, s.task, s.state, self.world.live, self.world.arena, resources)
         self.poses_pub.publish(poses)
         self.markers_pub.publish(markers)
 
