@@ -74,7 +74,7 @@ class RobotNode(Node):
             return  # the world sends a step again when our answer is slow to arrive
         self.sensing[seen.step] = seen
         self._bound(self.sensing, "sensing")
-        self._try_step()
+        self.try_step()
 
     def take_packet(self, step: int, packet: RobotStatus | None) -> None:
         """The broadcast the radio delivered to this robot for ``step`` (None: nothing)."""
@@ -83,7 +83,7 @@ class RobotNode(Node):
             return
         self.inbox[step] = packet
         self._bound(self.inbox, "delivery")
-        self._try_step()
+        self.try_step()
 
     def _bound(self, buffer: dict[int, Any], what: str) -> None:
         """Keep at most ``pending_steps`` steps of input: a robot that stopped stepping (its
@@ -92,7 +92,8 @@ class RobotNode(Node):
             del buffer[min(buffer)]
             self.rejected.drop(what, "stale: more than ros.pending_steps steps buffered")
 
-    def _try_step(self) -> None:
+    def try_step(self) -> None:
+        """Step as far as this robot's inputs allow."""
         if self.busy_step is not None or self.answer is None:
             return
         ready = [k for k in self.sensing if not (self.talks and k > 0 and k not in self.inbox)]
@@ -135,7 +136,7 @@ class RobotNode(Node):
 
     def _publish(self, status: RobotStatus) -> None:
         self.answer(status)
-        self._try_step()
+        self.try_step()
 
 
 class RobotGroup:
@@ -159,16 +160,24 @@ class RobotGroup:
         self._ready_timer = host.create_timer(0.05, self._check_ready)
 
     def _check_ready(self) -> None:
-        """Every node joins the lock step once the group hears the world (and the radio) and
-        every node's own links are up."""
-        ok = self.host.count_publishers(graph.SENSING) >= 1
-        if self.talks:
-            ok &= self.host.count_publishers(graph.DELIVERY) >= 1
-        if ok and all(node.ready() for node in self.nodes):
+        """Join the lock step in two moves: once the group hears the world (and the radio)
+        and every node's own links are up, show the status publisher (the world starts when
+        it sees every group's); once that publisher reaches its readers (the world, the
+        recorder and, for allocators that talk, the radio), answer, from the first step on
+        (a sensing that came meanwhile waits in the nodes)."""
+        if self.status_pub is None:
+            ok = self.host.count_publishers(graph.SENSING) >= 1
+            if self.talks:
+                ok &= self.host.count_publishers(graph.DELIVERY) >= 1
+            if ok and all(node.ready() for node in self.nodes):
+                self.status_pub = self.host.create_publisher(RobotStatuses, graph.STATUSES, qos.LOCKSTEP)
+            return
+        if self.status_pub.get_subscription_count() >= 2 + int(self.talks):
             self._ready_timer.cancel()
-            self.status_pub = self.host.create_publisher(RobotStatuses, graph.STATUSES, qos.LOCKSTEP)
             for node in self.nodes:
                 node.answer = self._answer
+            for node in self.nodes:
+                node.try_step()
 
     def _answer(self, status: RobotStatus) -> None:
         """Collect a node's status; send the step's statuses once every node has answered

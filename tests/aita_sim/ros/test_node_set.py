@@ -369,7 +369,9 @@ def test_a_bag_cut_by_sigkill_is_recovered(tmp_path: Path, experiment) -> None:
         while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
             rclpy.spin_once(node, timeout_sec=0.1)
         for step in range(120):  # ~20 kB each: several 1 MiB chunks
-            snap = WorldSnapshot(step=step)
+            snap = WorldSnapshot(step=step, robot_x=[0.0, 1.0], robot_y=[0.0, 1.0], robot_theta=[0.0, 0.0],
+                                 robot_task=[0, -1], robot_state=[4, 0], robot_carrying=[False, False],
+                                 robot_active=[True, True], robot_distance=[0.0, 0.0], robot_switches=[0, 0])
             snap.resource_x = np.random.default_rng(step).uniform(size=2500).astype(np.float32)
             snap.resource_y = snap.resource_x
             snap.resource_stage = np.zeros(2500, np.uint8)
@@ -386,7 +388,8 @@ def test_a_bag_cut_by_sigkill_is_recovered(tmp_path: Path, experiment) -> None:
     result = aita("bag", "recover", str(bag))
     assert result.returncode == 0, result.stderr
     with AnyReader([tmp_path / "bag-recovered"]) as reader:
-        steps = [reader.deserialize(raw, c.msgtype).step for c, _, raw in reader.messages()]
+        snapshots = [c for c in reader.connections if c.topic == graph.SNAPSHOT]
+        steps = [reader.deserialize(raw, c.msgtype).step for c, _, raw in reader.messages(connections=snapshots)]
     assert len(steps) >= 60 and steps == sorted(steps) and steps[0] == 0
     from aita_tools.shm import clean_shm
 
