@@ -104,7 +104,9 @@ class WorldNode(Node):
         ok = self.count_publishers(graph.STATUSES) >= self.groups
         for pub in (self.demand_pub, self.snapshot_pub, self.finished_pub, self.clock_pub):
             ok &= pub.get_subscription_count() >= 1
-        ok &= self.sensing_pub.get_subscription_count() >= self.groups + int(self.talks) + int(self.uses_nest)
+        # Every robot process, the radio (allocators that talk) and the nest, which listens in
+        # every run: counting it only under CAITA let the world start before the radio listened.
+        ok &= self.sensing_pub.get_subscription_count() >= self.groups + int(self.talks) + 1
         return bool(ok)
 
     def _read_control(self) -> None:
