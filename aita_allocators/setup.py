@@ -19,5 +19,5 @@ setup(
     description=("Task allocators for robot swarms (AITA, CAITA, DAITA, RND, GTA, PSI, response threshold)"
                  " as pure Python, and the per-robot ROS 2 allocator node."),
     license="MIT",
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": ["robot_node = aita_allocators.ros.robot_node:main"]},
 )

@@ -18,5 +18,5 @@ setup(
     maintainer_email="maintainers@aita.invalid",
     description="The CAITA information centre as a ROS 2 node serving robots' reports.",
     license="MIT",
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": ["nest_node = aita_nest.nest_node:main"]},
 )

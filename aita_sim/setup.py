@@ -19,5 +19,6 @@ setup(
     description=("The swarm world (arena, Thymio kinematics, dependent tasks, radio medium), the in-process"
                  " engine and the ROS 2 world and radio nodes."),
     license="MIT",
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": ["world_node = aita_sim.ros.world_node:main",
+                                      "radio_node = aita_sim.ros.radio_node:main"]},
 )

@@ -18,5 +18,5 @@ setup(
     maintainer_email="maintainers@aita.invalid",
     description="The aita command: launcher, recorder, DDS containment, topic/node/bag inspection, benchmarks.",
     license="MIT",
-    entry_points={"console_scripts": ["aita = aita_tools.cli:main"]},
+    entry_points={"console_scripts": ["aita = aita_tools.cli:main", "recorder_node = aita_tools.recorder_node:main"]},
 )

@@ -109,3 +109,14 @@ def test_bags_show_the_arena_to_a_replay(tmp_path: Path) -> None:
     assert sum(m.ns == "robots" for m in last.markers) == 4
     cloud = next(m for m in last.markers if m.ns == "resources")
     assert len(cloud.points) == len(cloud.colors) == 2000 and last.markers[0].header.frame_id == "arena"
+
+
+def test_aita_metrics_prints_json_alone_and_its_summary_equals_the_runs(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    assert aita("run", "--engine", "inproc", "--robots", "4", "--steps", "80", "--set", "run.target_processed=null",
+                "--out", str(out), "--quiet", "--no-figures").returncode == 0
+    result = aita("metrics", str(out))
+    assert result.returncode == 0 and "metrics:" in result.stderr
+    printed = json.loads(result.stdout)  # stdout is the JSON alone
+    assert printed == json.loads((out / "metrics" / "summary.json").read_text())
+    assert printed == json.loads((out / "summary.json").read_text())
