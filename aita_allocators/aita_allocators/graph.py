@@ -52,7 +52,6 @@ REPORT_SERVICE = "/nest/report"
 NEST_READY = "/nest/ready"
 
 CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
-WORLD_STEP_TYPE = "aita_msgs/msg/WorldStep"
 SNAPSHOT_TYPE = "aita_msgs/msg/WorldSnapshot"
 DEMAND_SUPPLY_TYPE = "aita_msgs/msg/DemandSupply"
 RADIO_STATS_TYPE = "aita_msgs/msg/RadioStats"

@@ -96,41 +96,44 @@ class RecorderNode(Node):
             if len(data) < 8:
                 self.rejected.drop(topic, "message too short")
                 return
-            if snapshot_cls is not None:
-                # Figures and metrics read snapshots whole: a malformed one is not recorded.
-                from rclpy.serialization import deserialize_message
+            if snapshot_cls is None:
+                self._write(topic, step_of(data), data, once)
+                return
+            # Figures and metrics read snapshots whole: a malformed one is not recorded.
+            from rclpy.serialization import deserialize_message
 
-                try:
-                    problem = snapshot_problem(deserialize_message(data, snapshot_cls), self.roster)
-                except Exception:  # noqa: BLE001 - malformed CDR
-                    problem = "malformed CDR"
-                if problem is not None:
-                    self.rejected.drop(topic, problem)
-                    return
-            self._write(topic, step_of(data), data, once)
-            if snapshot_cls is not None:
-                self._write_viewers(data, snapshot_cls)
+            try:
+                snapshot = deserialize_message(data, snapshot_cls)
+                problem = snapshot_problem(snapshot, self.roster)
+            except Exception:  # noqa: BLE001 - malformed CDR
+                problem = "malformed CDR"
+            if problem is not None:
+                self.rejected.drop(topic, problem)
+                return
+            if self._write(topic, step_of(data), data, once):
+                self._write_viewers(snapshot)
 
         return write
 
-    def _write(self, topic: str, step: int, data: bytes, once: bool) -> None:
+    def _write(self, topic: str, step: int, data: bytes, once: bool) -> bool:
+        """Write one message (``once``: unless this step's is in already); whether it was."""
         if once:
             recent = self.seen.setdefault(topic, collections.deque(maxlen=self.duplicate_window))
             if step in recent:
                 self.rejected.drop(topic, f"second message for step {step}")
-                return
+                return False
             recent.append(step)
         self.writer.write(topic, step * self.dt_ns, data)
         self.latest[topic] = max(step, self.latest.get(topic, -1))
         if self.final_step is not None:
             self._maybe_close()
+        return True
 
-    def _write_viewers(self, data: bytes, snapshot_cls: Any) -> None:
+    def _write_viewers(self, snapshot: Any) -> None:
         """Beside each snapshot, the viewers' poses and markers built from it (a replay in
         Foxglove or RViz shows the arena; the in-process recorder writes the same)."""
-        from rclpy.serialization import deserialize_message, serialize_message
+        from rclpy.serialization import serialize_message
 
-        snapshot = deserialize_message(data, snapshot_cls)
         poses, markers = viewers.from_snapshot(snapshot, self.dt_ns / 1e9, self.robot_radius, self.arena)
         step = int(snapshot.step)
         self._write(graph.POSES, step, serialize_message(poses), True)

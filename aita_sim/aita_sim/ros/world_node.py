@@ -38,7 +38,7 @@ from aita_allocators.algorithms import available, uses_nest
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import qos
 from aita_allocators.ros.runtime import node_main
-from aita_allocators.ros.validate import Rejections, assignment_problem, status_problem
+from aita_allocators.ros.validate import Rejections, status_problem
 from aita_msgs.msg import DemandSupply, RobotStatus, RobotStatuses, WorldSensing, WorldSnapshot, WorldStep
 from aita_sim.recording import messages
 from aita_sim.ros import control
@@ -202,7 +202,7 @@ class WorldNode(Node):
     def _on_status(self, msg: RobotStatus) -> None:
         # The whole status is checked (not only the assignment it carries): a malformed
         # broadcast is no answer.
-        problem = assignment_problem(msg, self.n, self.world.state.step) or status_problem(msg, self.n)
+        problem = status_problem(msg, self.n, self.world.state.step)
         if problem is not None:
             self.rejected.drop("status", problem)
             return
