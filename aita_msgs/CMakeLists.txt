@@ -18,6 +18,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/DemandSupply.msg"
   "msg/WorldSnapshot.msg"
   "msg/WorldStep.msg"
+  "msg/NestReady.msg"
   "srv/Report.srv"
   DEPENDENCIES builtin_interfaces geometry_msgs
 )

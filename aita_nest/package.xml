@@ -8,7 +8,6 @@
   <license>MIT</license>
 
   <exec_depend>rclpy</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
   <exec_depend>aita_allocators</exec_depend>
   <exec_depend>aita_msgs</exec_depend>
   <exec_depend>aita_sim</exec_depend>

@@ -3,7 +3,7 @@ profiles themselves are in :mod:`aita_allocators.ros.qos`; this module imports n
 
 | topic | type | from -> to | QoS |
 |---|---|---|---|
-| /clock | rosgraph_msgs/Clock | world -> anyone (sim time) | reliable, depth 10 |
+| /clock | rosgraph_msgs/Clock | world -> viewers (sim time); bag: the recorder's, per step | reliable, depth 10 |
 | /world/sensing | aita_msgs/WorldSensing | world -> every robot (its row), radio, nest | reliable, depth 10 |
 | /world/finished | aita_msgs/WorldStep | world -> recorder | reliable + transient local, depth 1 |
 | /robots/status | aita_msgs/RobotStatuses | each robot process -> world, radio, recorder | reliable, depth 100 |
@@ -16,13 +16,17 @@ profiles themselves are in :mod:`aita_allocators.ros.qos`; this module imports n
 | /world/poses | geometry_msgs/PoseArray | world -> RViz, Foxglove; bag: beside each snapshot | best effort, depth 1 |
 | /world/markers | visualization_msgs/MarkerArray | world -> viewers; bag: beside each snapshot | best effort, depth 1 |
 | /nest/report (service) | aita_msgs/srv/Report | robots -> nest | services default |
-| /nest/ready | std_msgs/UInt32 (the nest's PID) | nest -> world | reliable + transient local, depth 1 |
+| /nest/ready | aita_msgs/NestReady (the nest's PID) | nest -> world | reliable + transient local, depth 1 |
 
 Per step the data plane moves one sensing message, one RobotStatuses per robot process and
 one radio delivery: a robot's assignment travels in its status, each robot node computes its
 own, and the robots one process hosts send theirs together and share one subscription to each
 batched topic (each robot reads its own row). Messages between processes, not nodes, are what
 a step costs (about 50-150 us of CPU each here against 11 us within a process).
+
+Every aita_msgs message carries the run's seal (:mod:`aita_allocators.ros.seal`) and is heard
+only from the run's own processes; /clock and the viewers' topics (standard types, no seal)
+are read by no node of the run, and the recorder writes its own.
 
 Why reliable where the radio models loss: loss, range and capacity are applied by the radio
 node with seeded draws; the transport itself must not lose a packet on top, or runs stop

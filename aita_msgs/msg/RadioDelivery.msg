@@ -3,6 +3,10 @@
 
 # Step at which the packets are delivered (the step after they were sent).
 uint32 step
+# The run's seal (aita_allocators.ros.seal): a 16-byte nonce and a 16-byte keyed MAC of the
+# message, made with the run's key. Receivers drop a message whose seal does not check;
+# bags keep it zeroed. It stays right after `step` (CDR offsets 8..40).
+uint8[32] seal
 # Per receiver (robot id): index into statuses of the broadcast it received, or -1.
 int16[] packet
 # The delivered broadcasts, each sender at most once (status.robot_id is the sender).

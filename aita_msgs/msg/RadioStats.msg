@@ -2,6 +2,10 @@
 
 # Simulation step the counters refer to.
 uint32 step
+# The run's seal (aita_allocators.ros.seal): a 16-byte nonce and a 16-byte keyed MAC of the
+# message, made with the run's key. Receivers drop a message whose seal does not check;
+# bags keep it zeroed. It stays right after `step` (CDR offsets 8..40).
+uint8[32] seal
 # Transmissions attempted (one broadcast counts once per potential receiver).
 uint32 sent
 # Transmissions lost to noise (p_noise).

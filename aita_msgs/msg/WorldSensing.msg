@@ -11,6 +11,10 @@ uint8 AREA_WASTE = 3
 
 # Simulation step of this sensing.
 uint32 step
+# The run's seal (aita_allocators.ros.seal): a 16-byte nonce and a 16-byte keyed MAC of the
+# message, made with the run's key. Receivers drop a message whose seal does not check;
+# bags keep it zeroed. It stays right after `step` (CDR offsets 8..40).
+uint8[32] seal
 # Simulation time of the step.
 builtin_interfaces/Time stamp
 # True while the nest is down (faults.nest_down_at until faults.nest_up_at): the radio cannot

@@ -9,6 +9,10 @@ uint8 STAGE_PROCESSED = 3
 
 # Simulation step.
 uint32 step
+# The run's seal (aita_allocators.ros.seal): a 16-byte nonce and a 16-byte keyed MAC of the
+# message, made with the run's key. Receivers drop a message whose seal does not check;
+# bags keep it zeroed. It stays right after `step` (CDR offsets 8..40).
+uint8[32] seal
 # Simulation time of the step.
 builtin_interfaces/Time stamp
 # Robot x positions (metres).

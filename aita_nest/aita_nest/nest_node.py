@@ -7,21 +7,23 @@ demand goes to /nest/demand_supply (the CAITA side of the perception error).
 """
 from __future__ import annotations
 
+import collections
 import os
 import sys
 from typing import Any
 
 from rclpy.node import Node
-from std_msgs.msg import UInt32
 
 from aita_allocators import graph
 from aita_allocators.algorithms import create_information_centre, uses_nest
 from aita_allocators.core.interface import Context
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import convert, qos
+from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
+from aita_allocators.ros.seal import Opener, Sealer, load_run_key
 from aita_allocators.ros.validate import Rejections, report_problem
-from aita_msgs.msg import DemandSupply, RadioStats, WorldSensing
+from aita_msgs.msg import DemandSupply, NestReady, RadioStats, WorldSensing
 from aita_msgs.srv import Report
 from aita_sim.nest import exchange
 from aita_sim.radio import Medium
@@ -42,39 +44,55 @@ class NestNode(Node):
         self.information_centre = create_information_centre(exp.run.allocator, exp.allocator_params, context) \
             if uses_nest(exp.run.allocator) else None
         self.medium = Medium(exp.radio, rng)
-        self.stats_pub = self.create_publisher(RadioStats, graph.RADIO_STATS, qos.COUNTERS)
-        self.view_pub = self.create_publisher(DemandSupply, graph.NEST_VIEW, qos.COUNTERS)
+        self.key = load_run_key(config_file)
+        self.rejected = Rejections(self.get_logger())
+        self.stats_pub = SealedPublisher(self, RadioStats, graph.RADIO_STATS, qos.COUNTERS, self.key)
+        self.view_pub = SealedPublisher(self, DemandSupply, graph.NEST_VIEW, qos.COUNTERS, self.key)
+        self.requests = Opener(self.key)
+        self.replies = Sealer(self.key)
+        # Each robot's report of a step is taken once; asked again (the robot retrying after a
+        # forged reply, or a replayed copy of its request racing it), the nest answers the same.
+        self.answered: collections.OrderedDict[tuple[int, int], Report.Response] = collections.OrderedDict()
         self.create_service(Report, graph.REPORT_SERVICE, self._on_report)
         self.step_sub: Any = None
-        self.rejected = Rejections(self.get_logger())
         self.latest_step = 0
-        self.ready_pub = self.create_publisher(UInt32, graph.NEST_READY, qos.LATCHED)
+        self.viewed_step = -1
+        self.ready_pub = SealedPublisher(self, NestReady, graph.NEST_READY, qos.LATCHED, self.key)
         self.clients_needed = exp.run.robots if uses_nest(exp.run.allocator) else 0
         self._timer = self.create_timer(0.05, self._tick)
+        fix_parameters(self, self.rejected)
 
     def _tick(self) -> None:
         # The recorder takes the nest's view only under CAITA.
         viewed = self.view_pub.get_subscription_count() >= 1 or not self.clients_needed
         if self.step_sub is None and self.stats_pub.get_subscription_count() >= 1 and viewed:
-            self.step_sub = self.create_subscription(WorldSensing, graph.SENSING, self._on_step, qos.LOCKSTEP)
+            self.step_sub = subscribe_sealed(self, WorldSensing, graph.SENSING, self._on_step, qos.LOCKSTEP, self.key,
+                                             self.rejected)
         if self.step_sub is not None and self.count_clients(graph.REPORT_SERVICE) >= self.clients_needed:
-            self.ready_pub.publish(UInt32(data=os.getpid()))
+            self.ready_pub.publish(NestReady(step=self.latest_step, pid=os.getpid()))
             self._timer.cancel()
 
     def _on_step(self, msg: WorldSensing) -> None:
         step = int(msg.step)
+        if step <= self.viewed_step:
+            return  # the world sends a step again when a robot is slow to answer
+        self.viewed_step = step
         if self.information_centre is not None and step % self.exp.record.status_every == 0:
             view = self.information_centre.view(step)
             self.view_pub.publish(messages.demand_supply(step, self.exp.run.dt, view.demand, view.supply, 0))
 
     def _on_report(self, request: Report.Request, response: Report.Response) -> Report.Response:
-        problem = report_problem(request, self.exp.run.robots, self.latest_step)
+        sealed = self.requests.message_problem(graph.REPORT_SERVICE, request)
+        report = (int(request.step), int(request.robot_id))
+        if (sealed is None or sealed.startswith("replayed")) and report in self.answered:
+            return self.replies.seal_message(graph.REPORT_SERVICE, self.answered[report])
+        problem = sealed or report_problem(request, self.exp.run.robots, self.latest_step)
         if problem is None and self.information_centre is None:
             problem = f"allocator {self.exp.run.allocator} has no nest side"
         if problem is not None or self.information_centre is None:
-            self.rejected.drop("report", problem or "no nest side")
+            self.rejected.drop(graph.REPORT_SERVICE, problem or "no nest side")
             response.delivered = False
-            return response
+            return response  # unsealed: the robot ignores it
         self.latest_step = int(request.step)
         legs = exchange(self.information_centre, self.medium, convert.reports_from_request(request))
         if legs.answered[0]:
@@ -82,7 +100,10 @@ class NestNode(Node):
         else:
             response.delivered = False
         self.stats_pub.publish(RadioStats(step=int(request.step), **legs.counts.as_dict()))
-        return response
+        self.answered[report] = response
+        while len(self.answered) > 4 * self.exp.run.robots:
+            self.answered.popitem(last=False)
+        return self.replies.seal_message(graph.REPORT_SERVICE, response)
 
 
 def main(argv: list[str] | None = None) -> int:

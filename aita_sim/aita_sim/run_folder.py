@@ -8,6 +8,7 @@ from typing import Any
 
 import yaml
 
+from aita_allocators.ros.pinning import read_rejections
 from aita_sim.analysis.summary import summary_from_bag
 from aita_sim.config import Experiment
 
@@ -33,7 +34,9 @@ def write_summary(out: Path, exp: Experiment, engine: str, wall_s: float, interr
     of the run that ran before a signal stopped it)."""
     summary = summary_from_bag(Path(out) / BAG, exp.run.target_processed)
     summary.update({"wall_s": round(wall_s, 3), "robots": exp.run.robots, "allocator": exp.run.allocator,
-                    "seed": exp.run.seed, "engine": engine})
+                    "seed": exp.run.seed, "engine": engine,
+                    # Messages the run's processes dropped, per topic (foreign, malformed or stale).
+                    "rejected": read_rejections(Path(out))})
     if interrupted:
         summary["interrupted"] = True
     (Path(out) / SUMMARY).write_text(json.dumps(summary, indent=2))

@@ -4,7 +4,9 @@ separate processes, waits for the run to end, stops everything by PID.
 Processes: the recorder, the nest, the radio (allocators that talk), the robots in
 groups of ``ros.robots_per_process`` (one EventsExecutor each), and the world, which waits
 for the complete graph before stepping. Children die with the launcher (PR_SET_PDEATHSIG)
-and run on this run's own ROS domain, on loopback only.
+and run on this run's own ROS domain, on loopback only. The run's key (``run.key``, see
+:mod:`aita_allocators.ros.seal`) is written before the first process starts and removed
+when the last has stopped.
 """
 from __future__ import annotations
 
@@ -21,6 +23,7 @@ import yaml
 
 from aita_allocators import graph
 from aita_allocators.ros import dds
+from aita_allocators.ros.seal import create_run_key
 from aita_sim.engine.progress import RunProgress
 from aita_sim.ros import control
 from aita_tools.errors import Interrupted, UserError
@@ -122,6 +125,9 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
           file=sys.stderr, flush=True)
     before = shm_files()
     started = time.perf_counter()
+    # The run's key: its nodes seal what they send with it and hear nothing else; it lives
+    # only as long as the run.
+    key = create_run_key(Path(out))
     nodes = start(exp, Path(out))
     world = nodes.processes["world"]
     bar = RunProgress(exp, f"ros {exp.run.allocator} x{exp.run.robots}", enabled=progress)
@@ -206,6 +212,7 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
         sampler.stop()
         bar.close()
         nodes.stop_all()
+        key.unlink(missing_ok=True)
         clean_shm(before)
         del containment
     return wall if wall is not None else time.perf_counter() - started

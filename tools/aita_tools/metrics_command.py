@@ -35,7 +35,7 @@ def main(args: argparse.Namespace) -> int:
     return 0
 
 
-_IDENTITY = ("wall_s", "robots", "allocator", "seed", "engine", "interrupted")
+_IDENTITY = ("wall_s", "robots", "allocator", "seed", "engine", "rejected", "interrupted")
 
 
 def _identity(run: Path) -> dict[str, object]:

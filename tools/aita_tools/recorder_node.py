@@ -1,7 +1,10 @@
 """``recorder``: subscribes raw to the run's topics and writes the rosbag2 MCAP folder.
 
-Messages are written as they arrive, as CDR bytes (no deserialisation), stamped with the
-simulated time of the step they carry. Robot statuses are kept at the status decimation: the
+Only the run's sealed messages are heard (:mod:`aita_allocators.ros.pinning`). They are
+written as they arrive, as CDR bytes with the seal zeroed (no deserialisation), stamped
+with the simulated time of the step they carry; /clock is written with each step's
+demand/supply and the viewers' topics beside each snapshot, never taken from the network
+(they carry no seal). Robot statuses are kept at the status decimation: the
 robot processes' RobotStatuses of those steps are opened and each live robot's status goes to
 its own /robot_<i>/status, as the in-process engine writes it.
 The bag is finalised on SIGINT/SIGTERM, or by itself once the world has announced its last
@@ -20,8 +23,11 @@ from rclpy.node import Node
 from aita_allocators import graph
 from aita_allocators.algorithms import uses_nest
 from aita_allocators.ros import qos
+from aita_allocators.ros.pinning import fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import message_class, node_main
+from aita_allocators.ros.seal import load_run_key
 from aita_allocators.ros.validate import Rejections, snapshot_problem, status_problem
+from aita_sim.recording import messages
 from aita_sim.recording.bag import BagWriter
 from aita_sim.ros import viewers
 from aita_sim.ros.parameters import declared_experiment
@@ -35,12 +41,6 @@ def step_of(data: bytes) -> int:
     return _STEP.unpack_from(data, 4)[0]
 
 
-def clock_ns(data: bytes) -> int:
-    """The time of a serialised rosgraph_msgs/Clock."""
-    sec, nanosec = struct.unpack_from("<iI", data, 4)
-    return sec * 1_000_000_000 + nanosec
-
-
 class RecorderNode(Node):
     """Writes every message of the run's topics to the bag."""
 
@@ -48,6 +48,7 @@ class RecorderNode(Node):
         super().__init__("recorder")
         self.declare_parameter("bag", bag)
         exp = declared_experiment(self, config_file)
+        self.dt = exp.run.dt
         self.dt_ns = int(round(exp.run.dt * 1e9))
         self.robot_radius = exp.world.robot.radius
         self.arena = Arena.from_params(exp.world.arena)
@@ -72,32 +73,30 @@ class RecorderNode(Node):
         self.final_step: int | None = None
         self.latest: dict[str, int] = {}
         self.closed = False
+        key = load_run_key(config_file)
+        # Only the run's sealed topics are heard; /clock and the viewers' topics, which carry
+        # no seal, are written from them (each step's clock with its demand/supply).
         for topic, type_name in topics.items():
-            if type_name != graph.STATUS_TYPE and topic not in graph.FROM_SNAPSHOT:  # those: below
-                self.create_subscription(message_class(type_name), topic, self._callback(topic, type_name),
-                                         qos.RECORDER, raw=True)
-        self.create_subscription(message_class(graph.STATUSES_TYPE), graph.STATUSES, self._on_statuses, qos.RECORDER,
-                                 raw=True)
+            if type_name != graph.STATUS_TYPE and topic not in graph.FROM_SNAPSHOT and topic != graph.CLOCK:
+                subscribe_sealed(self, message_class(type_name), topic, self._callback(topic, type_name),
+                                 qos.RECORDER, key, self.rejected, raw=True)
+        subscribe_sealed(self, self.statuses_cls, graph.STATUSES, self._on_statuses, qos.RECORDER, key, self.rejected,
+                         raw=True)
         from aita_msgs.msg import WorldStep
 
-        self.create_subscription(WorldStep, graph.FINISHED, self._on_finished, qos.LATCHED)
+        subscribe_sealed(self, WorldStep, graph.FINISHED, self._on_finished, qos.LATCHED, key, self.rejected)
+        fix_parameters(self, self.rejected)
 
     def _callback(self, topic: str, type_name: str) -> Any:
-        is_clock = type_name == graph.CLOCK_TYPE
         once = type_name in (graph.DEMAND_SUPPLY_TYPE, graph.SNAPSHOT_TYPE)
         snapshot_cls = message_class(type_name) if type_name == graph.SNAPSHOT_TYPE else None
 
         def write(data: bytes) -> None:
             if self.closed:
                 return
-            if is_clock:
-                self.writer.write(topic, clock_ns(data), data)
-                return
-            if len(data) < 8:
-                self.rejected.drop(topic, "message too short")
-                return
             if snapshot_cls is None:
-                self._write(topic, step_of(data), data, once)
+                if self._write(topic, step_of(data), data, once) and topic == graph.DEMAND_SUPPLY:
+                    self._write_clock(step_of(data))
                 return
             # Figures and metrics read snapshots whole: a malformed one is not recorded.
             from rclpy.serialization import deserialize_message
@@ -129,6 +128,12 @@ class RecorderNode(Node):
             self._maybe_close()
         return True
 
+    def _write_clock(self, step: int) -> None:
+        """The step's /clock, as the world publishes it beside each demand/supply."""
+        from rclpy.serialization import serialize_message
+
+        self.writer.write(graph.CLOCK, step * self.dt_ns, serialize_message(messages.clock(step, self.dt)))
+
     def _write_viewers(self, snapshot: Any) -> None:
         """Beside each snapshot, the viewers' poses and markers built from it (a replay in
         Foxglove or RViz shows the arena; the in-process recorder writes the same)."""
@@ -142,7 +147,7 @@ class RecorderNode(Node):
     def _on_statuses(self, data: bytes) -> None:
         """A robot process's statuses of a step: at the decimation, each live robot's status
         to its own topic (robots' broadcasts are what anyone may publish: check them)."""
-        if self.closed or len(data) < 8 or step_of(data) % self.status_every:
+        if self.closed or step_of(data) % self.status_every:
             return
         from rclpy.serialization import deserialize_message, serialize_message
 

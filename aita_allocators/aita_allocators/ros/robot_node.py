@@ -29,7 +29,9 @@ from aita_allocators.core.interface import Context, Packets
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import convert, qos
 from aita_allocators.ros.convert import Sensed
+from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
+from aita_allocators.ros.seal import Opener, Sealer, load_run_key
 from aita_allocators.ros.validate import Rejections, delivery_problem, sensing_problem
 from aita_allocators.run_config import RunConfig, run_config_from_mapping
 from aita_msgs.msg import RadioDelivery, RobotStatus, RobotStatuses, WorldSensing
@@ -39,7 +41,7 @@ from aita_msgs.srv import Report
 class RobotNode(Node):
     """The allocator of one robot."""
 
-    def __init__(self, robot: int, config_file: str, exp: RunConfig) -> None:
+    def __init__(self, robot: int, config_file: str, exp: RunConfig, key: bytes) -> None:
         super().__init__(graph.node_name(robot))
         self.declare_parameter("robot_id", robot)
         self.declare_parameter("config_file", config_file)
@@ -54,15 +56,19 @@ class RobotNode(Node):
         self.inbox: dict[int, RobotStatus | None] = {}
         self.reply: Report.Response | None = None
         self.busy_step: int | None = None
+        self.pending_call: Any = None
         self.rejected = Rejections(self.get_logger())
         self.done_step = -1
         self.pending_steps = exp.ros.pending_steps
         self.report_timeout_s = exp.ros.report_timeout_s
         self.report_client = self.create_client(Report, graph.REPORT_SERVICE) if uses_nest(exp.run.allocator) else None
+        self.requests = Sealer(key)
+        self.replies = Opener(key)
         # Set by the group once it hears everything it needs (the world sees the group's
         # publisher only then, so no step-0 message can be lost).
         self.answer: Any = None
         self.group: RobotGroup | None = None
+        fix_parameters(self, self.rejected)
 
     def ready(self) -> bool:
         """Whether this robot's own links are up (the nest's service, for CAITA)."""
@@ -73,16 +79,16 @@ class RobotNode(Node):
         if seen.step <= self.done_step:
             return  # the world sends a step again when our answer is slow to arrive
         self.sensing[seen.step] = seen
-        self._bound(self.sensing, "sensing")
+        self._bound(self.sensing, graph.SENSING)
         self.try_step()
 
     def take_packet(self, step: int, packet: RobotStatus | None) -> None:
         """The broadcast the radio delivered to this robot for ``step`` (None: nothing)."""
         if step <= self.done_step:
-            self.rejected.drop("delivery", f"step {step} already done")
+            self.rejected.drop(graph.DELIVERY, f"step {step} already done")
             return
         self.inbox[step] = packet
-        self._bound(self.inbox, "delivery")
+        self._bound(self.inbox, graph.DELIVERY)
         self.try_step()
 
     def _bound(self, buffer: dict[int, Any], what: str) -> None:
@@ -116,21 +122,41 @@ class RobotNode(Node):
                                 np.asarray(seen.pose), seen.carrying, seen.work, self.robot, seen.live)
         if self.report_client is not None and seen.live and bool(decision.report[0]) and not seen.nest_down:
             self.busy_step = step
-            future = self.report_client.call_async(convert.report_request(step, self.robot, decision, seen))
+            request = convert.report_request(step, self.robot, decision, seen)
             # A nest that died unannounced never answers: after the timeout the report counts as lost.
-            timer = self.create_timer(self.report_timeout_s, lambda: self._on_reply(future, status, timer, True))
-            future.add_done_callback(lambda f: self._on_reply(f, status, timer, False))
+            timer = self.create_timer(self.report_timeout_s, lambda: self._reply_timed_out(status, timer))
+            self._call(request, status, timer)
             return
         self._publish(status)
 
-    def _on_reply(self, future: Any, status: RobotStatus, timer: Any, timed_out: bool) -> None:
-        if self.busy_step != status.step:
+    def _call(self, request: Report.Request, status: RobotStatus, timer: Any) -> None:
+        assert self.report_client is not None
+        self.pending_call = self.report_client.call_async(self.requests.seal_message(graph.REPORT_SERVICE, request))
+        self.pending_call.add_done_callback(lambda f: self._on_reply(f, request, status, timer))
+
+    def _on_reply(self, future: Any, request: Report.Request, status: RobotStatus, timer: Any) -> None:
+        if self.busy_step != status.step or future.cancelled():
             return  # answered already (the reply raced the timeout)
+        reply = future.result()
+        problem = self.replies.message_problem(graph.REPORT_SERVICE, reply)
+        if problem is not None:
+            # Not the nest's answer (another server on the service answered first): ask again;
+            # the nest answers a report it has taken with the same reply.
+            self.rejected.drop(graph.REPORT_SERVICE, f"reply: {problem}")
+            self._call(request, status, timer)
+            return
         self.destroy_timer(timer)
-        if timed_out:
-            future.cancel()
-            self.rejected.drop("reply", "no reply within ros.report_timeout_s: the report counts as lost")
-        self.reply = None if timed_out else future.result()
+        self.reply = reply
+        self.busy_step = None
+        self._publish(status)
+
+    def _reply_timed_out(self, status: RobotStatus, timer: Any) -> None:
+        if self.busy_step != status.step:
+            return
+        self.destroy_timer(timer)
+        self.pending_call.cancel()
+        self.rejected.drop(graph.REPORT_SERVICE, "no reply within ros.report_timeout_s: the report counts as lost")
+        self.reply = None
         self.busy_step = None
         self._publish(status)
 
@@ -144,8 +170,10 @@ class RobotGroup:
 
     def __init__(self, robots: list[int], config_file: str) -> None:
         exp = run_config_from_mapping(yaml.safe_load(Path(config_file).read_text()))
+        key = load_run_key(config_file)
+        self.key = key
         self.roster = exp.run.robots
-        self.nodes = [RobotNode(r, config_file, exp) for r in robots]
+        self.nodes = [RobotNode(r, config_file, exp, key) for r in robots]
         host = self.nodes[0]
         self.host = host
         host.group = self  # the group lives as long as its host node
@@ -154,9 +182,9 @@ class RobotGroup:
         self.status_pub: Any = None
         self.talks = host.talks
         self.rejected = Rejections(host.get_logger())
-        host.create_subscription(WorldSensing, graph.SENSING, self._on_sensing, qos.LOCKSTEP)
+        subscribe_sealed(host, WorldSensing, graph.SENSING, self._on_sensing, qos.LOCKSTEP, key, self.rejected)
         if self.talks:
-            host.create_subscription(RadioDelivery, graph.DELIVERY, self._on_delivery, qos.LOCKSTEP)
+            subscribe_sealed(host, RadioDelivery, graph.DELIVERY, self._on_delivery, qos.LOCKSTEP, key, self.rejected)
         self._ready_timer = host.create_timer(0.05, self._check_ready)
 
     def _check_ready(self) -> None:
@@ -170,7 +198,7 @@ class RobotGroup:
             if self.talks:
                 ok &= self.host.count_publishers(graph.DELIVERY) >= 1
             if ok and all(node.ready() for node in self.nodes):
-                self.status_pub = self.host.create_publisher(RobotStatuses, graph.STATUSES, qos.LOCKSTEP)
+                self.status_pub = SealedPublisher(self.host, RobotStatuses, graph.STATUSES, qos.LOCKSTEP, self.key)
             return
         if self.status_pub.get_subscription_count() >= 2 + int(self.talks):
             self._ready_timer.cancel()
@@ -196,7 +224,7 @@ class RobotGroup:
     def _on_sensing(self, msg: WorldSensing) -> None:
         problem = sensing_problem(msg, self.roster)
         if problem is not None:
-            self.rejected.drop("sensing", problem)
+            self.rejected.drop(graph.SENSING, problem)
             return
         for node in self.nodes:
             node.take_sensing(convert.sensed(msg, node.robot))
@@ -204,7 +232,7 @@ class RobotGroup:
     def _on_delivery(self, msg: RadioDelivery) -> None:
         problem = delivery_problem(msg, self.roster)
         if problem is not None:
-            self.rejected.drop("delivery", problem)
+            self.rejected.drop(graph.DELIVERY, problem)
             return
         for node in self.nodes:
             row = int(msg.packet[node.robot])

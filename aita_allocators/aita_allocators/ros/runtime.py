@@ -1,5 +1,6 @@
 """Process plumbing shared by every node executable: DDS containment, an EventsExecutor, a
-clean exit on SIGINT/SIGTERM, and the command line (``--config RUN/config.yaml``)."""
+clean exit on SIGINT/SIGTERM (leaving the process's dropped-message counts in the run
+folder), and the command line (``--config RUN/config.yaml``)."""
 from __future__ import annotations
 
 import argparse
@@ -9,11 +10,15 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from aita_allocators.ros import dds
+from aita_allocators.ros.pinning import rejections_of, write_rejections
+from aita_allocators.ros.seal import SealError
 
 
-def spin_nodes(make_nodes: Callable[[], Sequence[Any]], args: Sequence[str] | None = None) -> int:
+def spin_nodes(make_nodes: Callable[[], Sequence[Any]], args: Sequence[str] | None = None,
+               on_exit: Callable[[Sequence[Any]], None] | None = None) -> int:
     """Contain DDS, init rclpy, build the nodes, spin them on one EventsExecutor until the
-    process is told to stop (or a node calls ``rclpy.shutdown``); exit code 0."""
+    process is told to stop (or a node calls ``rclpy.shutdown``); ``on_exit`` sees the nodes
+    before they are destroyed. Exit code 0, or 2 when the run's key is missing."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.experimental.events_executor import EventsExecutor
@@ -32,7 +37,12 @@ def spin_nodes(make_nodes: Callable[[], Sequence[Any]], args: Sequence[str] | No
             executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except SealError as error:
+        print(f"{(args or sys.argv)[0]}: error: {error}", file=sys.stderr)
+        return 2
     finally:
+        if on_exit is not None and nodes:
+            on_exit(nodes)
         for node in nodes:
             closer = getattr(node, "close", None)
             if closer is not None:
@@ -52,7 +62,8 @@ def node_main(name: str, description: str, make_nodes: Callable[[argparse.Namesp
     for flag, help_text in extra:
         parser.add_argument(flag, required=True, help=help_text)
     args, ros_args = parser.parse_known_args(list(sys.argv[1:] if argv is None else argv))
-    return spin_nodes(lambda: make_nodes(args), [name, *ros_args])
+    return spin_nodes(lambda: make_nodes(args), [name, *ros_args],
+                      on_exit=lambda nodes: write_rejections(args.config, name, rejections_of(nodes)))
 
 
 def message_class(type_name: str) -> Any:

@@ -126,18 +126,21 @@ def snapshot_problem(msg: Any, roster: int | None = None) -> str | None:
 
 
 class Rejections:
-    """Counts of dropped messages by reason (logged by the node, never raised)."""
+    """Counts of dropped messages by topic and by reason (logged by the node, never raised):
+    foreign (unsealed or replayed), malformed or stale messages."""
 
     def __init__(self, logger: Any) -> None:
         self.logger = logger
         self.counts: Counter[str] = Counter()
+        self.by_topic: Counter[str] = Counter()
 
-    def drop(self, what: str, reason: str) -> None:
-        """Count one dropped message; log the first of each kind."""
-        key = f"{what}: {reason.split(' ')[0]}"
+    def drop(self, topic: str, reason: str) -> None:
+        """Count one message dropped on ``topic`` (or service); log the first of each kind."""
+        key = f"{topic}: {reason.split(' ')[0]}"
         self.counts[key] += 1
+        self.by_topic[topic] += 1
         if self.counts[key] == 1:
-            self.logger.warn(f"dropped {what}: {reason}")
+            self.logger.warn(f"dropped {topic}: {reason}")
 
     @property
     def total(self) -> int:

@@ -20,8 +20,10 @@ from aita_allocators import graph
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import qos
 from aita_allocators.ros.convert import sequence
+from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
-from aita_allocators.ros.validate import Rejections, status_problem
+from aita_allocators.ros.seal import load_run_key
+from aita_allocators.ros.validate import Rejections, sensing_problem, status_problem
 from aita_msgs.msg import RadioDelivery, RadioStats, RobotStatus, RobotStatuses, WorldSensing
 from aita_sim.radio import Medium
 from aita_sim.recording import messages
@@ -39,17 +41,20 @@ class RadioNode(Node):
         self.medium = Medium(exp.radio, CounterRandom(exp.run.seed))
         self.steps: dict[int, WorldSensing] = {}
         self.statuses: dict[int, dict[int, RobotStatus]] = {}
-        self.delivery_pub = self.create_publisher(RadioDelivery, graph.DELIVERY, qos.LOCKSTEP)
-        self.stats_pub = self.create_publisher(RadioStats, graph.RADIO_STATS, qos.COUNTERS)
+        self.key = load_run_key(config_file)
+        self.rejected = Rejections(self.get_logger())
+        self.delivery_pub = SealedPublisher(self, RadioDelivery, graph.DELIVERY, qos.LOCKSTEP, self.key)
+        self.stats_pub = SealedPublisher(self, RadioStats, graph.RADIO_STATS, qos.COUNTERS, self.key)
         faults = exp.world.faults
         self.groups = len(graph.robot_groups(self.n, exp.ros.robots_per_process,
                                              faults.fail_robots if faults.fail_at is not None else ()))
-        self.create_subscription(RobotStatuses, graph.STATUSES, self._on_statuses, qos.LOCKSTEP)
+        subscribe_sealed(self, RobotStatuses, graph.STATUSES, self._on_statuses, qos.LOCKSTEP, self.key,
+                         self.rejected)
         self.step_sub: Any = None
         self.first_seen: dict[int, float] = {}
-        self.rejected = Rejections(self.get_logger())
         self.delivered_up_to = -1
         self._timer = self.create_timer(0.05, self._tick)
+        fix_parameters(self, self.rejected)
 
     def _tick(self) -> None:
         if self.step_sub is None:
@@ -57,7 +62,8 @@ class RadioNode(Node):
             # our deliveries (the world counts our subscription before it starts).
             heard = self.stats_pub.get_subscription_count() >= 1
             if heard and self.delivery_pub.get_subscription_count() >= self.groups:
-                self.step_sub = self.create_subscription(WorldSensing, graph.SENSING, self._on_step, qos.LOCKSTEP)
+                self.step_sub = subscribe_sealed(self, WorldSensing, graph.SENSING, self._on_step, qos.LOCKSTEP,
+                                                 self.key, self.rejected)
             return
         now = time.perf_counter()
         for step, since in list(self.first_seen.items()):
@@ -65,8 +71,9 @@ class RadioNode(Node):
                 self._deliver(step, timed_out=True)
 
     def _on_step(self, msg: WorldSensing) -> None:
-        if len(msg.live) != self.n or len(msg.x) != self.n or len(msg.y) != self.n:
-            self.rejected.drop("sensing", "arrays of the wrong length")
+        problem = sensing_problem(msg, self.n)
+        if problem is not None:
+            self.rejected.drop(graph.SENSING, problem)
             return
         self.steps[int(msg.step)] = msg
         self.first_seen.setdefault(int(msg.step), time.perf_counter())
@@ -84,7 +91,7 @@ class RadioNode(Node):
         if problem is None and msg.step <= self.delivered_up_to:
             problem = f"step {msg.step} already delivered"
         if problem is not None:
-            self.rejected.drop("status", problem)
+            self.rejected.drop(graph.STATUSES, problem)
             return
         step = int(msg.step)
         self.statuses.setdefault(step, {})[int(msg.robot_id)] = msg

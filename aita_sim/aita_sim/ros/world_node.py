@@ -30,16 +30,17 @@ from geometry_msgs.msg import PoseArray
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
-from std_msgs.msg import UInt32
 from visualization_msgs.msg import MarkerArray
 
 from aita_allocators import graph
 from aita_allocators.algorithms import available, uses_nest
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import qos
+from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
+from aita_allocators.ros.seal import load_run_key
 from aita_allocators.ros.validate import Rejections, status_problem
-from aita_msgs.msg import DemandSupply, RobotStatus, RobotStatuses, WorldSensing, WorldSnapshot, WorldStep
+from aita_msgs.msg import DemandSupply, NestReady, RobotStatus, RobotStatuses, WorldSensing, WorldSnapshot, WorldStep
 from aita_sim.recording import messages
 from aita_sim.ros import control
 from aita_sim.ros.parameters import declared_experiment
@@ -62,19 +63,22 @@ class WorldNode(Node):
         self.world = World(exp.world, self.n, CounterRandom(exp.run.seed))
         self.talks = available()[exp.run.allocator].broadcasts
         self.uses_nest = uses_nest(exp.run.allocator)
+        key = load_run_key(config_file)
+        self.rejected = Rejections(self.get_logger())
+        # /clock and the viewers' topics are of standard types and carry no seal: no node of
+        # the run reads them (the recorder makes its own from the sealed topics).
         self.clock_pub = self.create_publisher(Clock, graph.CLOCK, qos.COUNTERS)
-        self.sensing_pub = self.create_publisher(WorldSensing, graph.SENSING, qos.LOCKSTEP)
-        self.demand_pub = self.create_publisher(DemandSupply, graph.DEMAND_SUPPLY, qos.COUNTERS)
-        self.snapshot_pub = self.create_publisher(WorldSnapshot, graph.SNAPSHOT, qos.LATCHED)
-        self.finished_pub = self.create_publisher(WorldStep, graph.FINISHED, qos.LATCHED)
+        self.sensing_pub = SealedPublisher(self, WorldSensing, graph.SENSING, qos.LOCKSTEP, key)
+        self.demand_pub = SealedPublisher(self, DemandSupply, graph.DEMAND_SUPPLY, qos.COUNTERS, key)
+        self.snapshot_pub = SealedPublisher(self, WorldSnapshot, graph.SNAPSHOT, qos.LATCHED, key)
+        self.finished_pub = SealedPublisher(self, WorldStep, graph.FINISHED, qos.LATCHED, key)
         self.poses_pub = self.create_publisher(PoseArray, graph.POSES, qos.VIEWER)
         self.markers_pub = self.create_publisher(MarkerArray, graph.MARKERS, qos.VIEWER)
-        self.create_subscription(RobotStatuses, graph.STATUSES, self._on_statuses, qos.LOCKSTEP)
+        subscribe_sealed(self, RobotStatuses, graph.STATUSES, self._on_statuses, qos.LOCKSTEP, key, self.rejected)
         faults = exp.world.faults
         self.groups = len(graph.robot_groups(self.n, exp.ros.robots_per_process,
                                              faults.fail_robots if faults.fail_at is not None else ()))
         self.answers: dict[int, RobotStatus] = {}
-        self.rejected = Rejections(self.get_logger())
         self.responsive = np.ones(self.n, bool)
         self.last = {"task": self.world.state.task.copy(), "state": self.world.state.state.copy(),
                      "go_home": np.zeros(self.n, bool)}
@@ -88,13 +92,14 @@ class WorldNode(Node):
         self.holding: str | None = None  # "down" | "up" | "respawned" while a transition runs
         self.control: queue.Queue[str] = queue.Queue()
         if self.uses_nest or self.faults.nest_down_at is not None:
-            self.create_subscription(UInt32, graph.NEST_READY, self._on_nest_ready, qos.LATCHED)
+            subscribe_sealed(self, NestReady, graph.NEST_READY, self._on_nest_ready, qos.LATCHED, key, self.rejected)
         if self.faults.nest_down_at is not None:
             threading.Thread(target=self._read_control, daemon=True).start()
         self.started = False
         self.finished = False
         self.wall_started = 0.0
         self._timer = self.create_timer(0.05, self._tick)
+        fix_parameters(self, self.rejected)
 
     # -------------------------------------------------------------------- start-up and timeouts
 
@@ -102,19 +107,21 @@ class WorldNode(Node):
         # A robot process creates its status publisher only once it hears the world (and the
         # radio), so a status publisher per robot process means every robot is in.
         ok = self.count_publishers(graph.STATUSES) >= self.groups
-        for pub in (self.demand_pub, self.snapshot_pub, self.finished_pub, self.clock_pub):
+        for pub in (self.demand_pub, self.snapshot_pub, self.finished_pub):
             ok &= pub.get_subscription_count() >= 1
         # Every robot process, the radio (allocators that talk) and the nest, which listens in
         # every run: counting it only under CAITA let the world start before the radio listened.
         ok &= self.sensing_pub.get_subscription_count() >= self.groups + int(self.talks) + 1
+        # Under CAITA, the nest has announced that every robot's client found its service.
+        ok &= self.nest_pid is not None or not self.uses_nest
         return bool(ok)
 
     def _read_control(self) -> None:
         for line in sys.stdin:
             self.control.put(line.strip())
 
-    def _on_nest_ready(self, msg: UInt32) -> None:
-        self.nest_pid = int(msg.data)
+    def _on_nest_ready(self, msg: NestReady) -> None:
+        self.nest_pid = int(msg.pid)
 
     def _hold(self) -> bool:
         """True while a nest outage's transition is still in progress."""
@@ -204,7 +211,7 @@ class WorldNode(Node):
         # broadcast is no answer.
         problem = status_problem(msg, self.n, self.world.state.step)
         if problem is not None:
-            self.rejected.drop("status", problem)
+            self.rejected.drop(graph.STATUSES, problem)
             return
         robot = int(msg.robot_id)
         if not self.responsive[robot] and not self._broken_down()[robot]:
@@ -281,7 +288,7 @@ def main(argv: list[str] | None = None) -> int:
         def stop_when_finished() -> None:
             if node.finished:
                 # Reliable delivery needs the writer alive until the recorder has the last messages.
-                for pub in (node.demand_pub, node.snapshot_pub, node.finished_pub, node.clock_pub):
+                for pub in (node.demand_pub, node.snapshot_pub, node.finished_pub):
                     pub.wait_for_all_acked(Duration(seconds=10))
                 rclpy.shutdown()
 

@@ -109,10 +109,11 @@ def test_inspection_commands_see_the_live_node_set(tmp_path: Path) -> None:
             if "Subscription count: 3" in info:
                 break
         assert "Type: aita_msgs/msg/RobotStatuses" in info and "Subscription count: 3" in info, info
-        hz = aita("topic", "hz", "/clock", "--run", str(out), "--duration", "3").stdout
-        assert "average rate:" in hz and float(hz.split()[2]) > 5
+        # The first message says the run is stepping (the graph can be complete before).
         echo = aita("topic", "echo", "/world/demand_supply", "--run", str(out), "--count", "1").stdout
         assert "demand:" in echo and "processed:" in echo
+        hz = aita("topic", "hz", "/clock", "--run", str(out), "--duration", "3").stdout
+        assert "average rate:" in hz and float(hz.split()[2]) > 5
     finally:
         launcher.send_signal(signal.SIGINT)
         launcher.wait(timeout=60)
@@ -124,14 +125,17 @@ def test_inspection_commands_see_the_live_node_set(tmp_path: Path) -> None:
 def test_the_recorder_finalises_its_bag_on_sigterm(tmp_path: Path, experiment) -> None:
     import rclpy
     import yaml
+    from rclpy.serialization import serialize_message
 
     from aita_allocators import graph
     from aita_allocators.ros import qos
+    from aita_allocators.ros.seal import Sealer, create_run_key
     from aita_sim.recording import messages
 
     config = tmp_path / "config.yaml"
     exp = experiment("run.robots=3")
     config.write_text(yaml.safe_dump(dict(exp.raw)))
+    sealer = Sealer(create_run_key(tmp_path).read_bytes())
     recorder = subprocess.Popen([sys.executable, "-m", "aita_tools.recorder_node", "--config", str(config),
                                  "--bag", str(tmp_path / "bag")], stderr=subprocess.PIPE)
     rclpy.init()
@@ -144,7 +148,8 @@ def test_the_recorder_finalises_its_bag_on_sigterm(tmp_path: Path, experiment) -
         while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
             rclpy.spin_once(node, timeout_sec=0.1)
         for step in range(25):
-            pub.publish(messages.demand_supply(step, 0.1, [1.0, 2.0, 3.0], [0, 1, 2], step))
+            msg = messages.demand_supply(step, 0.1, [1.0, 2.0, 3.0], [0, 1, 2], step)
+            pub.publish(sealer.seal(graph.DEMAND_SUPPLY, serialize_message(msg)))
         pub.wait_for_all_acked()
         time.sleep(0.5)
         recorder.send_signal(signal.SIGTERM)
@@ -160,59 +165,155 @@ def test_the_recorder_finalises_its_bag_on_sigterm(tmp_path: Path, experiment) -
     assert list(series.steps) == list(range(25))
 
 
-def test_a_hostile_node_cannot_crash_or_corrupt_a_run(tmp_path: Path) -> None:
-    """Garbage and forged messages on the run's own topics are dropped: the run completes and
-    its summary equals the in-process run's."""
-    import math
+class Forger:
+    """A node outside the run, on its domain, that follows the run's step and every few
+    milliseconds publishes well-formed forgeries on every topic of the run (fresh ones and
+    real messages with their content changed), replays real messages byte for byte, calls
+    and answers the nest's report service, and tries to change a node's parameters."""
 
-    import rclpy
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    def __init__(self, domain: int, robots: int) -> None:
+        import rclpy
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        from rosgraph_msgs.msg import Clock
 
-    from aita_msgs.msg import RadioDelivery, RobotStatus, RobotStatuses, WorldSensing
-    from aita_msgs.srv import Report
+        from aita_allocators import graph
+        from aita_msgs import msg as m
+        from aita_msgs.srv import Report
+
+        self.rclpy, self.m, self.graph, self.n = rclpy, m, graph, robots
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=domain)
+        self.node = rclpy.create_node("forger", context=self.context)
+        # Reliable and transient local: compatible with every reader of the run.
+        q = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.types = {graph.STATUSES: m.RobotStatuses, graph.SENSING: m.WorldSensing, graph.DELIVERY: m.RadioDelivery,
+                      graph.SNAPSHOT: m.WorldSnapshot, graph.DEMAND_SUPPLY: m.DemandSupply,
+                      graph.RADIO_STATS: m.RadioStats, graph.NEST_VIEW: m.DemandSupply, graph.FINISHED: m.WorldStep,
+                      graph.NEST_READY: m.NestReady, graph.CLOCK: Clock}
+        self.pubs = {topic: self.node.create_publisher(cls, topic, q) for topic, cls in self.types.items()}
+        self.step = 0
+        self.real: dict[str, bytes] = {}
+        self.node.create_subscription(m.WorldSensing, graph.SENSING, self._follow, q)
+        for topic in (graph.STATUSES, graph.SENSING, graph.DELIVERY, graph.SNAPSHOT, graph.RADIO_STATS):
+            self.node.create_subscription(self.types[topic], topic, self._keeper(topic), q, raw=True)
+        self.client = self.node.create_client(Report, graph.REPORT_SERVICE)
+        self.node.create_service(Report, graph.REPORT_SERVICE, self._answer)
+        self.report = Report
+        from rcl_interfaces.srv import SetParameters
+
+        self.set_parameters = self.node.create_client(SetParameters, "/world/set_parameters")
+        self.sent = 0
+        from rclpy.executors import SingleThreadedExecutor
+
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+
+    def _follow(self, msg) -> None:
+        self.step = int(msg.step)
+
+    def _keeper(self, topic: str):
+        def keep(data: bytes) -> None:
+            if topic not in self.real:  # replayed right away, and again later
+                self.pubs[topic].publish(data)
+            self.real[topic] = data
+        return keep
+
+    def _answer(self, request, response):
+        response.delivered, response.task, response.state = True, 2, 4
+        return response
+
+    def forge_once(self) -> None:
+        """One round of forgeries for the current step."""
+        m, g, k, n = self.m, self.graph, self.step, self.n
+        status = m.RobotStatus(step=k, robot_id=3, live=True, task=2, state=4)
+        self.pubs[g.STATUSES].publish(m.RobotStatuses(step=k, statuses=[status]))
+        self.pubs[g.SENSING].publish(m.WorldSensing(step=k, live=[True] * n, carrying=[False] * n, area=[0] * n,
+                                                    x=[1.0] * n, y=[1.0] * n, theta=[0.0] * n, work_done=[0] * 3 * n))
+        self.pubs[g.DELIVERY].publish(m.RadioDelivery(step=k + 1, packet=[0] + [-1] * (n - 1), statuses=[status]))
+        self.pubs[g.SNAPSHOT].publish(m.WorldSnapshot(step=k, robot_x=[0.0] * n, robot_y=[0.0] * n,
+                                                      robot_theta=[0.0] * n, robot_task=[2] * n, robot_state=[4] * n,
+                                                      robot_carrying=[False] * n, robot_active=[True] * n,
+                                                      robot_distance=[0.0] * n, robot_switches=[0] * n))
+        self.pubs[g.DEMAND_SUPPLY].publish(m.DemandSupply(step=k, processed=999))
+        self.pubs[g.NEST_VIEW].publish(m.DemandSupply(step=k - k % 10, processed=999))
+        self.pubs[g.RADIO_STATS].publish(m.RadioStats(step=k, sent=1000, delivered=1000))
+        self.pubs[g.FINISHED].publish(m.WorldStep(step=k))
+        self.pubs[g.NEST_READY].publish(m.NestReady(pid=os.getpid() + self.sent))
+        self.pubs[g.CLOCK].publish(self.types[g.CLOCK]())
+        for topic, data in self.real.items():
+            self.pubs[topic].publish(data)  # a replayed copy
+            changed = bytearray(data)
+            changed[-2] ^= 0xFF  # the real seal over changed content
+            self.pubs[topic].publish(bytes(changed))
+        if self.client.service_is_ready():
+            self.client.call_async(self.report.Request(step=k, robot_id=3, task=2, state=4))
+        if self.sent % 20 == 0 and self.set_parameters.service_is_ready():
+            from rcl_interfaces.msg import Parameter, ParameterValue
+            from rcl_interfaces.srv import SetParameters
+
+            value = ParameterValue(type=4, string_value="/tmp/other.yaml")
+            self.set_parameters.call_async(SetParameters.Request(parameters=[Parameter(name="config_file",
+                                                                                       value=value)]))
+        self.sent += 1
+
+    def spin(self, seconds: float) -> None:
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.002)
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        self.rclpy.try_shutdown(context=self.context)
+
+
+@pytest.mark.parametrize("allocator", ["daita", "caita"])
+def test_forged_and_replayed_messages_leave_the_run_as_it_was(tmp_path: Path, allocator: str) -> None:
+    """Only the run's own endpoints are heard: a forger on the run's domain (well-formed
+    forgeries on every aita_msgs topic, /clock and the report service, real messages changed
+    or replayed, a rival report server, parameter changes) leaves the run's summary equal to
+    the clean in-process run's; every kind it tried is counted in summary.json's rejected."""
+    from rosbags.highlevel import AnyReader
+
+    from aita_allocators import graph
 
     out = tmp_path / "ros"
-    args = ["--robots", "6", "--steps", "400", "--set", "run.target_processed=null", "--quiet", "--no-figures"]
+    args = ["--robots", "6", "--steps", "400", "--allocator", allocator, "--set", "run.target_processed=null",
+            "--quiet", "--no-figures"]
     launcher = subprocess.Popen([sys.executable, "-m", "aita_tools.cli", "run", "--engine", "ros", *args,
                                  "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                 env=FRESH_ENV)
     deadline = time.monotonic() + 60
     while not (out / "ros_domain").is_file() and time.monotonic() < deadline:
         time.sleep(0.2)
-    context = rclpy.Context()
-    rclpy.init(context=context, domain_id=int((out / "ros_domain").read_text()))
-    node = rclpy.create_node("hostile", context=context)
-    q = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-    pubs = {"status": node.create_publisher(RobotStatuses, "/robots/status", q),
-            "sense": node.create_publisher(WorldSensing, "/world/sensing", q),
-            "delivery": node.create_publisher(RadioDelivery, "/radio/delivery", q)}
-    client = node.create_client(Report, "/nest/report")
-    sent = 0
+    forger = Forger(int((out / "ros_domain").read_text()), 6)
     try:
-        while launcher.poll() is None and time.monotonic() < deadline + 120:
-            nan = RobotStatus(step=sent, robot_id=1, live=True)
-            nan.pose.x = math.nan
-            forged = [RobotStatus(step=sent, robot_id=999, live=True, task=7, state=9), nan,
-                      RobotStatus(step=sent, robot_id=4000, live=True)]
-            pubs["status"].publish(RobotStatuses(step=sent, statuses=forged))
-            pubs["sense"].publish(WorldSensing(step=sent, live=[True] * 3))  # rows for 3 of 6 robots
-            pubs["delivery"].publish(RadioDelivery(step=sent, packet=[5, 0, 0, 0, 0, 0]))
-            if client.service_is_ready():
-                client.call_async(Report.Request(step=0, robot_id=65000, task=100))
-            sent += 1
-            time.sleep(0.01)
+        while launcher.poll() is None and time.monotonic() < deadline + 180:
+            forger.forge_once()
+            forger.spin(0.01)
     finally:
-        node.destroy_node()
-        rclpy.try_shutdown(context=context)
+        forger.close()
     stdout, stderr = launcher.communicate(timeout=60)
     assert launcher.returncode == 0, stderr[-3000:]
-    assert sent > 20
+    assert forger.sent > 20 and len(forger.real) >= 4
     inproc = aita("run", "--engine", "inproc", *args, "--out", str(tmp_path / "inproc"))
     a, b = json.loads(stdout), json.loads(inproc.stdout)
-    for key in set(a) - {"engine", "wall_s"}:
+    for key in set(a) - {"engine", "wall_s", "rejected"}:
         assert a[key] == b[key], (key, a[key], b[key])
+    rejected = a["rejected"]
+    expected = {graph.STATUSES, graph.SENSING, graph.SNAPSHOT, graph.DEMAND_SUPPLY, graph.RADIO_STATS,
+                graph.FINISHED, "/world/set_parameters"}
+    expected |= {graph.DELIVERY} if allocator == "daita" else {graph.NEST_READY, graph.NEST_VIEW,
+                                                                graph.REPORT_SERVICE}
+    assert expected <= set(rejected), rejected
+    assert json.loads((out / "summary.json").read_text())["rejected"] == rejected
     logs = "".join(p.read_text() for p in (out / "logs").glob("*.log"))
-    assert "dropped status" in logs and "dropped sensing" in logs and "dropped delivery" in logs
+    assert "not from this run" in logs and "replayed" in logs
+    with AnyReader([out / "bag"]) as reader:  # /clock in the bag is the run's own, step by step
+        clocks = [reader.deserialize(raw, c.msgtype).clock.sec for c, _, raw in reader.messages()
+                  if c.topic == graph.CLOCK]
+    assert len(clocks) == 401
+    assert not (out / "run.key").exists()  # the key lives only as long as the run
 
 
 def test_two_runs_at_once_never_see_each_other(tmp_path: Path) -> None:
@@ -349,14 +450,17 @@ def test_a_bag_cut_by_sigkill_is_recovered(tmp_path: Path, experiment) -> None:
     import numpy as np
     import rclpy
     import yaml
+    from rclpy.serialization import serialize_message
     from rosbags.highlevel import AnyReader
 
     from aita_allocators import graph
     from aita_allocators.ros import qos
+    from aita_allocators.ros.seal import Sealer, create_run_key
     from aita_msgs.msg import WorldSnapshot
 
     config = tmp_path / "config.yaml"
     config.write_text(yaml.safe_dump(dict(experiment("run.robots=2").raw)))
+    sealer = Sealer(create_run_key(tmp_path).read_bytes())  # the recorder hears only sealed messages
     bag = tmp_path / "bag"
     recorder = subprocess.Popen([sys.executable, "-m", "aita_tools.recorder_node", "--config", str(config),
                                  "--bag", str(bag)], stderr=subprocess.PIPE)
@@ -375,7 +479,7 @@ def test_a_bag_cut_by_sigkill_is_recovered(tmp_path: Path, experiment) -> None:
             snap.resource_x = np.random.default_rng(step).uniform(size=2500).astype(np.float32)
             snap.resource_y = snap.resource_x
             snap.resource_stage = np.zeros(2500, np.uint8)
-            pub.publish(snap)
+            pub.publish(sealer.seal(graph.SNAPSHOT, serialize_message(snap)))
         pub.wait_for_all_acked()
         time.sleep(1.0)
         recorder.kill()
