@@ -25,7 +25,8 @@ THIRD_PARTY = {"numpy": ("python3-numpy", "numpy"), "numba": ("python3-numba", "
                "yaml": ("python3-yaml", "pyyaml"), "rosbags": ("python3-rosbags", "rosbags"),
                "mcap": ("python3-mcap", "mcap"), "mcap_ros2": ("python3-mcap-ros2-support", "mcap-ros2-support"),
                "matplotlib": ("python3-matplotlib", "matplotlib"), "tqdm": ("python3-tqdm", "tqdm"),
-               "dask": ("python3-dask", "dask"), "distributed": ("python3-distributed", "distributed")}
+               "dask": ("python3-dask", "dask"), "distributed": ("python3-distributed", "distributed"),
+               "foxglove": ("python3-foxglove-sdk-pip", "foxglove-sdk")}
 # The allocator core: imports nothing outside itself but numpy and numba.
 CORE = ("aita_allocators.core", "aita_allocators.algorithms", "aita_allocators.model")
 # Plain Python/numpy: no ROS, no clock, no I/O (functions of state, observations and a seeded generator).

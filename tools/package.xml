@@ -8,6 +8,7 @@
   <license>MIT</license>
 
   <exec_depend>python3-dask</exec_depend>
+  <exec_depend>python3-foxglove-sdk-pip</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-mcap</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

@@ -10,15 +10,17 @@ from aita_tools import resident_memory as memory
 
 
 def test_the_sampler_records_a_growing_child_and_the_fit_sees_it(tmp_path: Path) -> None:
+    # The grower says when it has grown: the sampler runs until then, however slow the host.
     grower = subprocess.Popen([sys.executable, "-c",
                                "import time\nblocks = []\nfor _ in range(12):\n"
-                               "    blocks.append(bytearray(8 * 2**20)); time.sleep(0.1)\ntime.sleep(5)"])
-    steady = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(5)"])
+                               "    blocks.append(bytearray(8 * 2**20)); time.sleep(0.1)\n"
+                               "print('grown', flush=True)\ntime.sleep(60)"], stdout=subprocess.PIPE, text=True)
+    steady = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
     started = time.monotonic()
     path = tmp_path / "memory.csv"
     sampler = memory.ResidentMemorySampler({"grower": grower, "steady": steady}, path, 0.05,
                                    step=lambda: int(100 * (time.monotonic() - started))).start()
-    time.sleep(1.6)
+    assert grower.stdout is not None and grower.stdout.readline().strip() == "grown"
     sampler.stop()
     for child in (grower, steady):
         child.kill()

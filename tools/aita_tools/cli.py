@@ -157,6 +157,10 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", help="run folder to write (default: runs/<allocator>-<robots>r-s<seed>-...)")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.add_argument("--no-figures", action="store_true", help="skip the arena figure")
+    run.add_argument("--foxglove", type=int, metavar="PORT",
+                     help="serve the live run to the Foxglove app (its WebSocket protocol) on this port")
+    run.add_argument("--foxglove-host", default="127.0.0.1", metavar="HOST",
+                     help="address the Foxglove server listens on (default 127.0.0.1: this host only)")
 
     model = add("model", "Cornejo's abstract model: convergence of AITA without an arena.", _model)
     from aita_tools import model_command
@@ -208,6 +212,13 @@ def build_parser() -> argparse.ArgumentParser:
     bag.add_argument("--topics", nargs="*", help="play: only these topics")
     bag.add_argument("--limit", type=int, help="play: stop after this many messages")
     bag.add_argument("--out", help="recover: folder for the recovered bag (default: BAG-recovered)")
+    bag.add_argument("--wait-for", type=int, default=0, metavar="N",
+                     help="play: wait until N subscriptions (ROS readers and Foxglove channels) have matched")
+    bag.add_argument("--wait", type=float, default=10.0, metavar="SECONDS",
+                     help="play: wait at most this long for subscribers before playing (default 10)")
+    bag.add_argument("--foxglove", type=int, metavar="PORT", help="play: also serve the replay to the Foxglove app")
+    bag.add_argument("--foxglove-host", default="127.0.0.1", metavar="HOST",
+                     help="play: address the Foxglove server listens on (default 127.0.0.1)")
     inspect.add_domain_argument(bag)
 
     smoke = add("smoke", "Start two ROS 2 processes and prove that custom messages and the report service flow.",

@@ -113,12 +113,35 @@ def _fail(nodes: NodeSet, why: str) -> UserError:
     return UserError(why + ("\n" + "\n".join(tails) if tails else ""))
 
 
+@dataclass(frozen=True)
+class FoxgloveAddress:
+    """Where a live run is served to the Foxglove app (``aita run --foxglove PORT``)."""
+
+    host: str
+    port: int
+
+    def check_free(self) -> None:
+        """Raise :class:`UserError` unless the address can be listened on."""
+        import socket
+
+        with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+            try:
+                probe.bind((self.host, self.port))
+            except OSError as error:
+                raise UserError(f"--foxglove {self.port}: cannot listen on {self.host}:{self.port} "
+                                f"({error.strerror})") from None
+
+
 def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float] | None = None,
-            stop_request: StopRequest | None = None) -> float:
+            stop_request: StopRequest | None = None, foxglove: FoxgloveAddress | None = None) -> float:
     """Run the node set to the end condition; returns the wall time of the stepping. With
     ``timings``, also fills ``startup_s``: from the first process started to the first step.
     When ``stop_request`` gets a signal, every process is stopped (nothing respawned, the bag
-    finalised) and :class:`Interrupted` is raised."""
+    finalised) and :class:`Interrupted` is raised. With ``foxglove``, the run is served to the
+    Foxglove app from its first step on (a bridge node started once the graph is complete, so
+    it is never among the readers the world waits for)."""
+    if foxglove is not None:
+        foxglove.check_free()
     containment = dds.contain()
     (Path(out) / "ros_domain").write_text(f"{containment.domain_id}\n")
     print(f"ROS domain {containment.domain_id}: inspect the live run with 'aita node list --run {out}'",
@@ -172,6 +195,11 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
             event = control.parse_event(raw.decode(errors="replace").strip())
             if isinstance(event, control.GraphComplete):
                 stepping = True
+                if foxglove is not None:
+                    nodes.launch("foxglove_bridge", "aita_tools.foxglove_bridge_node", "--host", foxglove.host,
+                                 "--port", str(foxglove.port))
+                    print(f"Foxglove: open a Foxglove WebSocket connection to ws://{foxglove.host}:{foxglove.port}",
+                          file=sys.stderr, flush=True)
                 if timings is not None:
                     timings["startup_s"] = time.perf_counter() - started
             elif isinstance(event, control.Progress):

@@ -24,6 +24,14 @@ def main(args: argparse.Namespace) -> int:
     from aita_sim import run_folder
 
     exp = load_experiment(args.config, args.set, args.allocator, args.robots, args.seed, args.steps)
+    foxglove = None
+    if args.foxglove is not None:
+        if args.engine != "ros":
+            raise UserError("--foxglove serves the ROS node set: use it with --engine ros")
+        from aita_tools.launcher import FoxgloveAddress
+
+        foxglove = FoxgloveAddress(args.foxglove_host, args.foxglove)
+        foxglove.check_free()
     out = Path(args.out) if args.out else default_out(exp, args.engine)
     try:
         bag = run_folder.prepare(out, exp)
@@ -43,7 +51,7 @@ def main(args: argparse.Namespace) -> int:
             else:
                 from aita_tools.launcher import run_ros
 
-                wall = run_ros(exp, out, progress=not args.quiet, stop_request=stop)
+                wall = run_ros(exp, out, progress=not args.quiet, stop_request=stop, foxglove=foxglove)
         except Interrupted as error:
             interrupted, wall = error, time.perf_counter() - started
     if interrupted is not None:

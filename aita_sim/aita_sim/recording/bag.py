@@ -22,7 +22,7 @@ BAG_FORMAT_KEY = "aita_bag_format"
 ROS_DISTRO = "jazzy"
 
 MSG_NAMES = ("Assignment", "RobotStatus", "RobotStatuses", "WorldSensing", "RadioDelivery", "RadioStats",
-             "DemandSupply", "WorldSnapshot", "WorldStep")
+             "DemandSupply", "WorldSnapshot", "WorldStep", "NestReady")
 
 
 def _msg_dir() -> Path:
