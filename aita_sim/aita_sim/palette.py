@@ -13,8 +13,9 @@ TASK_LABELS = ("foraging", "nest processing", "cleaning")
 ROBOT_LABELS = {NO_TASK: "idle", 0: "forager", 1: "nest processor", 2: "cleaner"}
 IDLE_COLOUR = "#444444"
 ROBOT_COLOURS = {NO_TASK: "black", **dict(enumerate(TASK_COLOURS))}
-# Resources: raw green, dumped grey, in transit pink, processed cyan.
-STAGE_COLOURS = ("#7fbf7f", "#7f7f7f", "#e377c2", "#17becf")
+# Resources: raw sand, dumped purple, in transit brown, processed cyan (apart from the task
+# colours of the robots and from the areas they lie on).
+STAGE_COLOURS = ("#c2a878", "#6a3d9a", "#8c3a0c", "#0fa3b5")
 STAGE_LABELS = ("raw", "dumped", "in transit", "processed")
 AREA_COLOURS = {"dump": "#9ecae1", "transit": "#f4a6c6", "waste": "#fdae6b"}
 ALLOCATOR_COLOURS = {"caita": "#1f77b4", "daita": "#ff7f0e", "gta": "#2ca02c", "psi": "#d62728",

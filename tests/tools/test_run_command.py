@@ -33,7 +33,42 @@ def test_plot_redraws_and_animates_a_run(tmp_path: Path) -> None:
     assert result.returncode == 0, result.stderr
     gif = out / "figures" / "run.gif"
     assert gif.read_bytes()[:6] in (b"GIF89a", b"GIF87a") and gif.stat().st_size > 10_000
+    # --step N has a file of its own; the time series come with every plot of a run.
+    assert (out / "figures" / "arena_step40.png").is_file() and not (out / "figures" / "arena.png").exists()
+    assert (out / "figures" / "timeseries.png").stat().st_size > 30_000
+    assert aita("plot", str(out / "bag")).returncode == 0  # a bag folder (a recovered one too) is accepted
+    assert (out / "figures" / "arena.png").is_file()
     assert aita("plot", str(tmp_path / "nothing")).returncode == 2
+
+
+def test_comparing_runs_of_one_allocator_tells_them_apart(tmp_path: Path) -> None:
+    for seed in (1, 2):
+        assert aita("run", "--engine", "inproc", "--robots", "6", "--steps", "120", "--seed", str(seed),
+                    "--out", str(tmp_path / f"s{seed}"), "--quiet", "--no-figures").returncode == 0
+    result = aita("plot", str(tmp_path / "s1"), str(tmp_path / "s2"), "--out", str(tmp_path / "cmp.png"))
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / "cmp.png").stat().st_size > 30_000
+    import yaml
+
+    from aita_tools.figures.compare import run_labels, run_styles
+
+    configs = [yaml.safe_load((tmp_path / f"s{seed}" / "config.yaml").read_text()) for seed in (1, 2)]
+    labels = run_labels([tmp_path / "s1", tmp_path / "s2"], configs)
+    assert labels == ["s1: daita (seed=1)", "s2: daita (seed=2)"]
+    styles = run_styles(["daita", "daita"])
+    assert styles[0] != styles[1] and styles[0][0] != styles[1][0]
+
+
+def test_smoothing_keeps_the_ends_of_a_curve() -> None:
+    import numpy as np
+
+    from aita_tools.figures.canvas import smooth
+
+    flat = np.full(300, 836.0)
+    assert np.allclose(smooth(flat, 50), 836.0)  # zero padding drew the last 25 steps near 418
+    ramp = np.arange(100.0)
+    assert abs(smooth(ramp, 11)[-1] - np.mean(ramp[-6:])) < 1e-9
+    assert np.isnan(smooth(np.array([np.nan, np.nan]), 5)).all()
 
 
 def test_run_rejects_bad_configs_before_starting(tmp_path: Path) -> None:

@@ -63,10 +63,18 @@ def _plot(args: argparse.Namespace) -> int:
         for figure in plot_sweep(folder, rows, float(config.get("run", {}).get("dt", 0.1)), out):
             print(figure)
         return 0
-    bag = folder / "bag"
+    # A run folder, or a bag folder inside one (the run's bag, or one `aita bag recover` wrote).
+    bag = folder if (folder / "metadata.yaml").is_file() else folder / "bag"
     if not (bag / "metadata.yaml").is_file():
         raise UserError(f"{folder}: not a run folder (no bag/metadata.yaml)")
-    print(arena_from_bag(bag, folder / "figures" / "arena.png", args.step))
+    folder = bag.parent
+    if not (folder / "config.yaml").is_file():
+        raise UserError(f"{bag}: no config.yaml beside the bag (the figures need the run's arena)")
+    from aita_tools.figures.timeseries import timeseries_from_bag
+
+    name = "arena.png" if args.step is None else f"arena_step{args.step}.png"
+    print(arena_from_bag(bag, folder / "figures" / name, args.step))
+    print(timeseries_from_bag(bag, folder / "figures" / "timeseries.png"))
     if (folder / "logs" / "memory.csv").is_file():
         from aita_tools.figures.compare import memory_over_time
 

@@ -5,16 +5,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+import numpy as np
+import yaml
+from matplotlib.patches import Circle, Rectangle
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import yaml  # noqa: E402
-from matplotlib.patches import Circle, Rectangle  # noqa: E402
-
-from aita_allocators.core.vocabulary import is_working  # noqa: E402
-from aita_sim.palette import AREA_COLOURS, ROBOT_COLOURS, ROBOT_LABELS, STAGE_COLOURS, STAGE_LABELS  # noqa: E402
+from aita_allocators.core.vocabulary import is_working
+from aita_sim.palette import AREA_COLOURS, ROBOT_COLOURS, ROBOT_LABELS, STAGE_COLOURS, STAGE_LABELS
+from aita_tools.figures.canvas import plt
 
 
 def _snapshots(bag: Path) -> list[Any]:
@@ -57,13 +54,13 @@ def draw(axis: Any, snap: Any, arena: dict[str, Any], dt: float, robot_radius: f
     axis.add_patch(Rectangle((-w / 2, -h / 2), w, h, fill=False, lw=1.5))
     for name, colour in AREA_COLOURS.items():
         x, y = arena[name]
-        axis.add_patch(Rectangle((x * s, y * s), side, side, color=colour, alpha=0.6, lw=0))
+        axis.add_patch(Rectangle((x * s, y * s), side, side, color=colour, alpha=0.35, lw=0))
         axis.text(x * s + side / 2, y * s + side / 2, name, ha="center", va="center", fontsize=7, alpha=0.7)
     stage = np.asarray(snap.resource_stage)
     rx, ry = np.asarray(snap.resource_x), np.asarray(snap.resource_y)
     for code, colour in enumerate(STAGE_COLOURS):
         mask = stage == code
-        axis.scatter(rx[mask], ry[mask], s=2, color=colour, label=f"{STAGE_LABELS[code]} ({mask.sum()})")
+        axis.scatter(rx[mask], ry[mask], s=7, color=colour, lw=0, label=f"{STAGE_LABELS[code]} ({mask.sum()})")
     task = np.asarray(snap.robot_task)
     working = is_working(np.asarray(snap.robot_state))
     active = np.asarray(snap.robot_active, bool)
@@ -91,7 +88,7 @@ def arena_from_bag(bag: Path, path: Path, step: int | None = None) -> Path:
     snap = snaps[-1] if step is None else min(snaps, key=lambda m: abs(m.step - step))
     fig, axis = plt.subplots(figsize=(9, 6.6))
     draw(axis, snap, config["arena"], config["run"]["dt"], config["robot"]["radius"])
-    axis.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    axis.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, markerscale=1.5, frameon=False)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)

@@ -7,14 +7,12 @@ from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from aita_sim.palette import IDLE_COLOUR, TASK_COLOURS, TASK_LABELS  # noqa: E402
-from aita_sim.palette import allocator_colour as colour  # noqa: E402
+from aita_sim.palette import IDLE_COLOUR, TASK_COLOURS, TASK_LABELS
+from aita_sim.palette import allocator_colour as colour
+from aita_tools.figures.canvas import plt, smooth, symlog_axis
+from aita_tools.figures.canvas import save as _save
 
 
 def _read(path: Path) -> dict[str, np.ndarray]:
@@ -47,13 +45,6 @@ def _groups(runs: list[dict[str, Any]], key: str) -> dict[Any, list[dict[str, An
     for run in runs:
         out[run[key]].append(run)
     return dict(out)
-
-
-def _save(fig: Any, path: Path) -> Path:
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
 
 
 def _mean_curve(runs: list[dict[str, Any]], field: str,
@@ -166,12 +157,9 @@ def squared_error(runs: list[dict[str, Any]], out: Path, dt: float) -> Path:
     base = [r for r in runs if r["setting"] == runs[0]["setting"]]
     for allocator, members in sorted(_groups(base, "allocator").items()):
         t, mean, _, _ = _mean_curve(members, "squared_error", dt)
-        kernel = np.ones(50) / 50
-        smooth = np.convolve(np.nan_to_num(mean), kernel, mode="same")
-        axis.plot(t, smooth, color=colour(allocator), label=allocator)
-    axis.set_yscale("symlog")
+        axis.plot(t, smooth(mean, 50), color=colour(allocator), label=allocator)
+    symlog_axis(axis, "squared error (robots²)")
     axis.set_xlabel("simulated time (s)")
-    axis.set_ylabel("squared error (robots²)")
     axis.set_title(f"Squared error sum over tasks ({runs[0]['setting']})")
     axis.grid(alpha=0.3)
     axis.legend(fontsize=8)
