@@ -487,6 +487,9 @@ def test_a_bag_cut_by_sigkill_is_recovered(tmp_path: Path, experiment) -> None:
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
+        if recorder.poll() is None:  # the test failed before its SIGKILL: leave no recorder behind
+            recorder.kill()
+            recorder.wait(timeout=10)
     assert not (bag / "metadata.yaml").exists()
     assert aita("bag", "info", str(bag)).returncode == 2  # a clear error, not a traceback
     result = aita("bag", "recover", str(bag))
