@@ -10,7 +10,9 @@ are complete before anyone acts: the run is the in-process run, message for mess
 The robots one process hosts form a :class:`RobotGroup`: the group holds one subscription to
 each batched topic and hands every node its own row, and sends its nodes' statuses of a step
 together (one message per process and step: messages between processes are what a step
-costs); each node keeps its own allocator, state and nest client. Run a group:
+costs); each node keeps its own allocator, state and nest client. The group hears only the
+run's sealed messages and seals what it sends; a node seals its reports and takes only the
+nest's sealed reply (:mod:`aita_allocators.ros.pinning`). Run a group:
 ``python -m aita_allocators.ros.robot_node --config RUN/config.yaml --robots 0-19``.
 """
 from __future__ import annotations

@@ -15,6 +15,8 @@ launcher: the world announces the transition (:mod:`aita_sim.ros.control`) and h
 until the launcher acknowledges on stdin (the nest process is dead); at ``up`` it waits for
 the acknowledgement (respawned) and then for the new nest's /nest/ready, so the outage
 covers exactly the scheduled steps. The viewers' topics are built in :mod:`aita_sim.ros.viewers`.
+Everything it sends on aita_msgs topics is sealed with the run's key and it hears only sealed
+statuses and nest announcements (:mod:`aita_allocators.ros.pinning`).
 """
 from __future__ import annotations
 
