@@ -23,6 +23,8 @@ def test_run_writes_the_run_folder_and_prints_the_summary(tmp_path: Path) -> Non
     assert (out / "bag" / "metadata.yaml").is_file() and (out / "config.yaml").is_file()
     png = out / "figures" / "arena.png"
     assert png.stat().st_size > 20_000
+    assert (out / "figures" / "timeseries.png").stat().st_size > 30_000
+    assert f"figure: {out / 'figures' / 'timeseries.png'}" in result.stderr
 
 
 def test_plot_redraws_and_animates_a_run(tmp_path: Path) -> None:

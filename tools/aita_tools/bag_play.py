@@ -120,7 +120,6 @@ def bag_play(args: argparse.Namespace) -> int:
     sent = 0
     started_wall: float | None = None
     first_stamp = 0
-    ack = Duration(seconds=10)
     try:
         for topic_name, _type_name, stamp, raw in _recorded(folder, args.topics):
             if started_wall is None:
@@ -138,8 +137,10 @@ def bag_play(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         pass
     finally:
-        for publisher in publishers.values():  # the readers have everything before we go
-            publisher.wait_for_all_acked(ack)
+        # The readers have everything before we go (10 s at most in all: a reader may be gone).
+        deadline = time.monotonic() + 10.0
+        for publisher in publishers.values():
+            publisher.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
         node.destroy_node()
         rclpy.try_shutdown()
         if foxglove is not None:

@@ -63,13 +63,15 @@ def main(args: argparse.Namespace) -> int:
         print(f"aita run: interrupted{reached}; partial run in {out}", file=sys.stderr)
         return interrupted.exit_code
     summary = run_folder.write_summary(out, exp, args.engine, wall)
-    figure = None
+    figures = []
     if not args.no_figures:
         from aita_tools.figures.arena import arena_from_bag
+        from aita_tools.figures.timeseries import timeseries_from_bag
 
-        figure = arena_from_bag(bag, out / run_folder.FIGURES / "arena.png")
+        figures = [arena_from_bag(bag, out / run_folder.FIGURES / "arena.png"),
+                   timeseries_from_bag(bag, out / run_folder.FIGURES / "timeseries.png")]
     print(json.dumps(summary, indent=2))
     print(f"run folder: {out}", file=sys.stderr)
-    if figure:
+    for figure in figures:
         print(f"figure: {figure}", file=sys.stderr)
     return 0
