@@ -2,10 +2,14 @@
 
 Every point runs in its own folder ``OUT/runs/<point>/`` (a normal run folder); a point whose
 folder already holds a ``summary.json`` is skipped, so a rerun resumes. By default the runs go
-to a local Dask cluster of worker processes on this machine (loopback only); ``--scheduler
-tcp://HOST:PORT`` sends them to an existing cluster. One failed run does not stop the others:
-it is reported in the results table. At the end ``OUT/results.csv`` and ``results.json`` hold
-one row per run.
+to a local Dask cluster of worker processes on this machine (loopback only), which write into
+the sweep folder directly; ``--scheduler tcp://HOST:PORT`` sends them to an existing cluster,
+whose workers share no storage with the client: each runs its point in a folder of its own and
+returns it through Dask as one compressed archive (summary, config, metrics and, unless
+``--no-bags``, the bag), which the client unpacks into the sweep folder. A point whose worker is
+lost is run again elsewhere (``--retries``). One failed run does not stop the others: it is
+reported in the results table. At the end ``OUT/results.csv`` and ``results.json`` hold one row
+per run.
 """
 from __future__ import annotations
 
@@ -41,6 +45,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                                        "(or any of several, comma separated)")
     parser.add_argument("--dry-run", action="store_true", help="list the points and exit")
     parser.add_argument("--report", action="store_true", help="write the figures and report.md at the end")
+    parser.add_argument("--no-bags", action="store_true",
+                        help="existing cluster: bring back each run's summary, config and metrics, not its bag")
+    parser.add_argument("--retries", type=int, default=2,
+                        help="times a point is run again when its worker is lost (default 2)")
 
 
 def run_point(config: dict[str, Any], folder: str, engine: str) -> dict[str, Any]:
@@ -72,6 +80,55 @@ def run_point(config: dict[str, Any], folder: str, engine: str) -> dict[str, Any
 
     metrics_from_bag(bag, out / "metrics", exp.run.target_processed)  # the series the figures need
     return summary
+
+
+def run_point_shipped(config: dict[str, Any], name: str, engine: str, with_bag: bool) -> tuple[dict[str, Any], bytes]:
+    """Run one point in a folder of the worker's own and return its summary and the folder as a
+    gzipped tar (without the bag unless ``with_bag``): the worker's disk is not the client's."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory(prefix="aita-point-") as scratch:
+        folder = Path(scratch) / name
+        summary = run_point(config, str(folder), engine)
+        return summary, pack_run(folder, with_bag)
+
+
+def pack_run(folder: Path, with_bag: bool) -> bytes:
+    """A run folder as a gzipped tar whose members are relative to it (logs and keys left out)."""
+    import io
+    import tarfile
+
+    skipped = {"logs", "run.key", "rejected"} | (set() if with_bag else {"bag"})
+    buffer = io.BytesIO()
+    with tarfile.open(fileobj=buffer, mode="w:gz") as archive:
+        for path in sorted(folder.iterdir()):
+            if path.name not in skipped:
+                archive.add(path, arcname=path.name)
+    return buffer.getvalue()
+
+
+def unpack_run(blob: bytes, folder: Path) -> None:
+    """Unpack a shipped run into ``folder`` (replacing what an interrupted attempt left)."""
+    import io
+    import tarfile
+
+    if folder.exists():
+        shutil.rmtree(folder)
+    folder.mkdir(parents=True)
+    with tarfile.open(fileobj=io.BytesIO(blob), mode="r:gz") as archive:
+        archive.extractall(folder, filter="data")  # members stay inside the folder
+
+
+def _row(point: Any, summary: dict[str, Any] | None) -> dict[str, Any]:
+    """A point's row of the results table (from its summary, when it ran)."""
+    row: dict[str, Any] = {"name": point.name, "label": point.label(), "allocator": point.allocator,
+                           "robots": point.robots, "seed": point.seed}
+    row.update({k: v for k, v in point.settings})
+    if summary is not None:
+        row.update({k: summary.get(k) for k in COLUMNS if k in summary})
+        row["messages_sent"] = summary.get("messages", {}).get("sent")
+        row["status"] = "ok"
+    return row
 
 
 def _client(args: argparse.Namespace) -> Any:
@@ -109,29 +166,42 @@ def main(args: argparse.Namespace) -> int:
     (out / "sweep.yaml").write_text(yaml.safe_dump(dict(base), sort_keys=False))
     started = time.perf_counter()
     client, cluster = _client(args)
+    shipped = cluster is None  # an existing cluster's workers do not share the client's disk
+    if shipped and getattr(client, "dashboard_link", None):
+        print(f"aita sweep: Dask dashboard at {client.dashboard_link}", file=sys.stderr)
     rows: dict[str, dict[str, Any]] = {}
     try:
-        futures = {client.submit(run_point, point_config(base, p), str(out / "runs" / p.name), args.engine,
-                                 key=f"aita-{out.name}-{p.name}", pure=False): p for p in points}
+        done = {p.name: json.loads((out / "runs" / p.name / "summary.json").read_text()) for p in points
+                if (out / "runs" / p.name / "summary.json").is_file()}  # a rerun resumes
+        if shipped:
+            futures = {client.submit(run_point_shipped, point_config(base, p), p.name, args.engine, not args.no_bags,
+                                     key=f"aita-{out.name}-{p.name}", pure=False, retries=args.retries): p
+                       for p in points if p.name not in done}
+        else:
+            futures = {client.submit(run_point, point_config(base, p), str(out / "runs" / p.name), args.engine,
+                                     key=f"aita-{out.name}-{p.name}", pure=False, retries=args.retries): p
+                       for p in points if p.name not in done}
         from dask.distributed import as_completed
 
         for future in tqdm(as_completed(futures), total=len(futures), desc="aita sweep", unit="run",
                            file=sys.stderr):
             point = futures[future]
-            row: dict[str, Any] = {"name": point.name, "label": point.label(), "allocator": point.allocator,
-                                   "robots": point.robots, "seed": point.seed}
-            row.update({k: v for k, v in point.settings})
             try:
                 summary = future.result()
-                row.update({k: summary.get(k) for k in COLUMNS if k in summary})
-                row["messages_sent"] = summary.get("messages", {}).get("sent")
-                row["status"] = "ok"
+                if shipped:
+                    summary, blob = summary
+                    unpack_run(blob, out / "runs" / point.name)
+                row = _row(point, summary)
             except Exception as error:  # noqa: BLE001 - one failed run must not stop the sweep
+                row = _row(point, None)
                 row["status"] = "failed"
                 row["error"] = f"{type(error).__name__}: {error}".replace("\n", " ")[:500]
                 print(f"aita sweep: {point.name} failed: {row['error']}", file=sys.stderr)
                 traceback.clear_frames(error.__traceback__)
             rows[point.name] = row
+        for point in points:
+            if point.name in done:
+                rows[point.name] = _row(point, done[point.name])
     finally:
         client.close()
         if cluster is not None:
