@@ -28,11 +28,12 @@ from aita_sim.engine.progress import RunProgress
 from aita_sim.ros import control
 from aita_tools.errors import Interrupted, UserError
 from aita_tools.interrupts import StopRequest
-from aita_tools.processes import spawn_python, stop
+from aita_tools.processes import spawn_node, stop
 from aita_tools.resident_memory import ResidentMemorySampler
 from aita_tools.shm import clean_shm, shm_files
 
-NEST_MODULE = "aita_nest.nest_node"
+# Every node is started by its package's entry point (as `ros2 run PACKAGE EXECUTABLE` would).
+NEST_NODE = "nest_node"
 
 
 @dataclass
@@ -45,16 +46,19 @@ class NodeSet:
     processes: dict[str, subprocess.Popen[bytes]] = field(default_factory=dict)
     logs: dict[str, Path] = field(default_factory=dict)
 
-    def launch(self, name: str, module: str, *args: str) -> None:
+    def launch(self, name: str, executable: str, *args: str) -> None:
         """Start one node process; its output goes to logs/NAME.log (the world's stdout is
         read by the launcher, and its stdin carries the launcher's acknowledgements)."""
         log = self.log_dir / f"{name}.log"
         self.logs[name] = log
         handle = log.open("ab")
         world = name == "world"
-        self.processes[name] = spawn_python(["-u", "-m", module, "--config", str(self.config), *args, *self.ros_args],
-                                            stdout=subprocess.PIPE if world else handle, stderr=handle,
-                                            stdin=subprocess.PIPE if world else subprocess.DEVNULL)
+        try:
+            self.processes[name] = spawn_node(executable, ["--config", str(self.config), *args, *self.ros_args],
+                                              stdout=subprocess.PIPE if world else handle, stderr=handle,
+                                              stdin=subprocess.PIPE if world else subprocess.DEVNULL)
+        except FileNotFoundError as error:
+            raise UserError(str(error)) from None
 
     def tell_world(self, line: str) -> None:
         """One line on the world's stdin."""
@@ -89,19 +93,19 @@ def start(exp: Any, out: Path) -> NodeSet:
     logs.mkdir(exist_ok=True)
     nodes = NodeSet(config=config, ros_args=["--ros-args", "--params-file", str(params), "--log-level", "warn"],
                     log_dir=logs)
-    nodes.launch("recorder", "aita_tools.recorder_node", "--bag", str((out / "bag").resolve()))
+    nodes.launch("recorder", "recorder_node", "--bag", str((out / "bag").resolve()))
     # The nest runs in every run (the information centre is part of the system); only CAITA
     # robots call it, and the world waits for it only then.
-    nodes.launch("nest", NEST_MODULE)
+    nodes.launch("nest", NEST_NODE)
     if available()[exp.run.allocator].broadcasts:
-        nodes.launch("radio", "aita_sim.ros.radio_node")
+        nodes.launch("radio", "radio_node")
     # Robots scheduled to fail get a process of their own, so killing it kills only them.
     faults = exp.world.faults
     doomed = faults.fail_robots if faults.fail_at is not None else ()
     for ids in graph.robot_groups(exp.run.robots, exp.ros.robots_per_process, doomed):
         name = f"robot_{ids[0]}" if ids[0] in doomed else f"robots_{ids[0]}-{ids[-1]}"
-        nodes.launch(name, "aita_allocators.ros.robot_node", "--robots", ",".join(str(r) for r in ids))
-    nodes.launch("world", "aita_sim.ros.world_node")
+        nodes.launch(name, "robot_node", "--robots", ",".join(str(r) for r in ids))
+    nodes.launch("world", "world_node")
     return nodes
 
 
@@ -179,7 +183,7 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
                 break  # asked to stop: below, every process is stopped and nothing respawned
             if exp.ros.respawn_nest and not nest_down and nodes.processes["nest"].poll() is not None:
                 print(f"nest died (exit code {nodes.processes['nest'].returncode}), respawning it", file=sys.stderr)
-                nodes.launch("nest", NEST_MODULE)
+                nodes.launch("nest", NEST_NODE)
             try:
                 raw = lines.get(timeout=0.2)
             except queue.Empty:
@@ -196,7 +200,7 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
             if isinstance(event, control.GraphComplete):
                 stepping = True
                 if foxglove is not None:
-                    nodes.launch("foxglove_bridge", "aita_tools.foxglove_bridge_node", "--host", foxglove.host,
+                    nodes.launch("foxglove_bridge", "foxglove_bridge_node", "--host", foxglove.host,
                                  "--port", str(foxglove.port))
                     print(f"Foxglove: open a Foxglove WebSocket connection to ws://{foxglove.host}:{foxglove.port}",
                           file=sys.stderr, flush=True)
@@ -219,7 +223,7 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
                 nest_down = True
                 nodes.tell_world(control.NEST_KILLED)
             elif isinstance(event, control.NestTransition):
-                nodes.launch("nest", NEST_MODULE)
+                nodes.launch("nest", NEST_NODE)
                 nest_down = False
                 nodes.tell_world(control.NEST_RESPAWNED)
             elif isinstance(event, control.Finished):

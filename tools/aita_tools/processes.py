@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 _PR_SET_PDEATHSIG = 1
@@ -26,6 +27,17 @@ def spawn_python(args: Sequence[str], env: Mapping[str, str] | None = None, **po
         preexec_fn=_die_with_parent,
         **popen,
     )
+
+
+def spawn_node(executable: str, args: Sequence[str], **popen: Any) -> subprocess.Popen[bytes]:
+    """Start a node by its entry point (``world_node``, ``robot_node`` ...: the console scripts
+    the packages install beside this interpreter, as ``ros2 run`` would), unbuffered, as a child
+    that dies with us. Raises FileNotFoundError when the entry point is not installed."""
+    path = Path(sys.executable).with_name(executable)
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: the node executable is not installed (run bash tools/setup.sh)")
+    return subprocess.Popen([str(path), *args], env={**os.environ, "PYTHONUNBUFFERED": "1"},
+                            preexec_fn=_die_with_parent, **popen)
 
 
 def stop(process: subprocess.Popen[bytes], timeout_s: float = 5.0) -> int:

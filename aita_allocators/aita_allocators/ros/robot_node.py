@@ -13,7 +13,7 @@ together (one message per process and step: messages between processes are what 
 costs); each node keeps its own allocator, state and nest client. The group hears only the
 run's sealed messages and seals what it sends; a node seals its reports and takes only the
 nest's sealed reply (:mod:`aita_allocators.ros.pinning`). Run a group:
-``python -m aita_allocators.ros.robot_node --config RUN/config.yaml --robots 0-19``.
+``robot_node --config RUN/config.yaml --robots 0-19`` (the package's entry point).
 """
 from __future__ import annotations
 
