@@ -71,6 +71,8 @@ class NestNode(Node):
         if self.step_sub is not None and self.count_clients(graph.REPORT_SERVICE) >= self.clients_needed:
             self.ready_pub.publish(NestReady(step=self.latest_step, pid=os.getpid()))
             self._timer.cancel()
+            # Announce again every second: a flood on /nest/ready must not hide this nest for good.
+            self.create_timer(1.0, lambda: self.ready_pub.publish(NestReady(step=self.latest_step, pid=os.getpid())))
 
     def _on_step(self, msg: WorldSensing) -> None:
         step = int(msg.step)

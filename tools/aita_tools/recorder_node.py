@@ -84,7 +84,7 @@ class RecorderNode(Node):
                          raw=True)
         from aita_msgs.msg import WorldStep
 
-        subscribe_sealed(self, WorldStep, graph.FINISHED, self._on_finished, qos.LATCHED, key, self.rejected)
+        subscribe_sealed(self, WorldStep, graph.FINISHED, self._on_finished, qos.LATCHED_READER, key, self.rejected)
         fix_parameters(self, self.rejected)
 
     def _callback(self, topic: str, type_name: str) -> Any:

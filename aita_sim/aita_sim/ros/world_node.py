@@ -94,7 +94,8 @@ class WorldNode(Node):
         self.holding: str | None = None  # "down" | "up" | "respawned" while a transition runs
         self.control: queue.Queue[str] = queue.Queue()
         if self.uses_nest or self.faults.nest_down_at is not None:
-            subscribe_sealed(self, NestReady, graph.NEST_READY, self._on_nest_ready, qos.LATCHED, key, self.rejected)
+            subscribe_sealed(self, NestReady, graph.NEST_READY, self._on_nest_ready, qos.LATCHED_READER, key,
+                             self.rejected)
         if self.faults.nest_down_at is not None:
             threading.Thread(target=self._read_control, daemon=True).start()
         self.started = False
