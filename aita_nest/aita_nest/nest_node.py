@@ -69,10 +69,13 @@ class NestNode(Node):
             self.step_sub = subscribe_sealed(self, WorldSensing, graph.SENSING, self._on_step, qos.LOCKSTEP, self.key,
                                              self.rejected)
         if self.step_sub is not None and self.count_clients(graph.REPORT_SERVICE) >= self.clients_needed:
-            self.ready_pub.publish(NestReady(step=self.latest_step, pid=os.getpid()))
+            self._announce()
             self._timer.cancel()
             # Announce again every second: a flood on /nest/ready must not hide this nest for good.
-            self.create_timer(1.0, lambda: self.ready_pub.publish(NestReady(step=self.latest_step, pid=os.getpid())))
+            self.create_timer(1.0, self._announce)
+
+    def _announce(self) -> None:
+        self.ready_pub.publish(NestReady(step=self.latest_step, pid=os.getpid()))
 
     def _on_step(self, msg: WorldSensing) -> None:
         step = int(msg.step)

@@ -14,19 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from aita_tools.paths import CONFIG_DIR
-
 pytestmark = pytest.mark.slow
 
-TINY = """
-extends: {default}
-run: {{max_steps: 120, target_processed: null}}
-record: {{status_every: 20, snapshot_every: 60}}
-sweep:
-  seeds: [0, 1]
-  groups:
-    - {{allocators: [daita, rnd], robots: [5]}}
-"""
 
 
 def _namespaces_available() -> str | None:
@@ -87,9 +76,9 @@ def cluster(tmp_path: Path):
                 process.wait()
 
 
-def test_a_sweep_on_a_cluster_without_shared_storage_comes_back_whole(tmp_path: Path, cluster: str) -> None:
-    config = tmp_path / "tiny.yaml"
-    config.write_text(TINY.format(default=CONFIG_DIR / "default.yaml"))
+def test_a_sweep_on_a_cluster_without_shared_storage_comes_back_whole(tmp_path: Path, cluster: str,
+                                                                      tiny_sweep) -> None:
+    config = tiny_sweep()
     out = tmp_path / "sweep"
     first = sweep(str(config), "--out", str(out), "--scheduler", cluster)
     assert first.returncode == 0, first.stderr[-3000:]

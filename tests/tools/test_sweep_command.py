@@ -14,17 +14,6 @@ from aita_sim.sweep import expand
 from aita_tools import config_files
 from aita_tools.paths import CONFIG_DIR
 
-TINY = """
-extends: {default}
-run: {{max_steps: 120, target_processed: null}}
-record: {{status_every: 20, snapshot_every: 60}}
-sweep:
-  seeds: [0, 1]
-  groups:
-    - {{allocators: [daita, rnd], robots: [5]}}
-    - {{allocators: [rnd], robots: [300], arena.scale: [0.05]}}
-"""
-
 
 def sweep(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "aita_tools.cli", "sweep", *args], capture_output=True, text=True,
@@ -53,9 +42,8 @@ def test_bad_grids_name_the_key(sweep_section, key) -> None:
 
 
 @pytest.mark.slow
-def test_a_sweep_runs_on_a_local_dask_cluster_reports_a_failure_and_resumes(tmp_path: Path) -> None:
-    config = tmp_path / "tiny.yaml"
-    config.write_text(TINY.format(default=CONFIG_DIR / "default.yaml"))
+def test_a_sweep_runs_on_a_local_dask_cluster_reports_a_failure_and_resumes(tmp_path: Path, tiny_sweep) -> None:
+    config = tiny_sweep("    - {allocators: [rnd], robots: [300], arena.scale: [0.05]}\n")
     out = tmp_path / "sweep"
     first = sweep(str(config), "--out", str(out), "--workers", "2")
     assert first.returncode == 1, first.stderr[-2000:]  # 300 robots do not fit a 0.5 m arena

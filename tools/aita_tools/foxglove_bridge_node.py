@@ -11,7 +11,6 @@ stepping, so it never counts among the readers the world waits for.
 """
 from __future__ import annotations
 
-import struct
 import sys
 from typing import Any
 
@@ -27,8 +26,7 @@ from aita_allocators.ros.validate import Rejections
 from aita_sim.recording import messages
 from aita_sim.ros.parameters import declared_experiment
 from aita_tools.foxglove_server import FoxgloveServer, definitions
-
-_STEP = struct.Struct("<I")
+from aita_tools.recorder_node import step_of
 
 
 class FoxgloveBridgeNode(Node):
@@ -60,7 +58,7 @@ class FoxgloveBridgeNode(Node):
 
     def _sealed(self, topic: str) -> Any:
         def forward(data: bytes) -> None:
-            step = _STEP.unpack_from(data, 4)[0]
+            step = step_of(data)
             stamp = int(round(step * self.dt * 1e9))
             if topic == graph.DEMAND_SUPPLY:
                 from rclpy.serialization import serialize_message
