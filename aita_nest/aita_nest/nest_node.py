@@ -75,14 +75,20 @@ class NestNode(Node):
             self.create_timer(1.0, self._announce)
 
     def _announce(self) -> None:
-        self.ready_pub.publish(NestReady(step=self.latest_step, pid=os.getpid()))
+        self.ready_pub.publish(NestReady(step=max(self.viewed_step, 0), pid=os.getpid()))
 
     def _on_step(self, msg: WorldSensing) -> None:
         step = int(msg.step)
         if step <= self.viewed_step:
             return  # the world sends a step again when a robot is slow to answer
+        first = self.viewed_step < 0
         self.viewed_step = step
-        if self.information_centre is not None and step % self.exp.record.status_every == 0:
+        if first and self._timer.is_canceled():
+            # A respawned nest tells the world it hears its steps (the world resends its last
+            # one until then): a match count alone may still hold the dead nest's reader.
+            self._announce()
+        reachable = self.exp.world.faults.nest_reachable(step)
+        if self.information_centre is not None and reachable and step % self.exp.record.status_every == 0:
             view = self.information_centre.view(step)
             self.view_pub.publish(messages.demand_supply(step, self.exp.run.dt, view.demand, view.supply, 0))
 

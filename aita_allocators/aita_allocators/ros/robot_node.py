@@ -58,11 +58,13 @@ class RobotNode(Node):
         self.inbox: dict[int, RobotStatus | None] = {}
         self.reply: Report.Response | None = None
         self.busy_step: int | None = None
-        self.pending_call: Any = None
+        self.pending_calls: list[Any] = []
+        self.report_timers: list[Any] = []
         self.rejected = Rejections(self.get_logger())
         self.done_step = -1
         self.pending_steps = exp.ros.pending_steps
         self.report_timeout_s = exp.ros.report_timeout_s
+        self.resend_s = exp.ros.resend_s
         self.report_client = self.create_client(Report, graph.REPORT_SERVICE) if uses_nest(exp.run.allocator) else None
         self.requests = Sealer(key)
         self.replies = Opener(key)
@@ -125,42 +127,53 @@ class RobotNode(Node):
         if self.report_client is not None and seen.live and bool(decision.report[0]) and not seen.nest_down:
             self.busy_step = step
             request = convert.report_request(step, self.robot, decision, seen)
-            # A nest that died unannounced never answers: after the timeout the report counts as lost.
-            timer = self.create_timer(self.report_timeout_s, lambda: self._reply_timed_out(status, timer))
-            self._call(request, status, timer)
+            # A nest that died unannounced never answers: after the timeout the report counts as
+            # lost. Until then the robot asks again every ros.resend_s: a request can go to a
+            # server that is gone (a respawned nest's predecessor still matched), and the nest
+            # answers a report it has taken with the same reply.
+            self.report_timers = [self.create_timer(self.report_timeout_s, lambda: self._reply_timed_out(status)),
+                                  self.create_timer(self.resend_s, lambda: self._call(request, status))]
+            self._call(request, status)
             return
         self._publish(status)
 
-    def _call(self, request: Report.Request, status: RobotStatus, timer: Any) -> None:
+    def _call(self, request: Report.Request, status: RobotStatus) -> None:
+        if self.busy_step != status.step:
+            return
         assert self.report_client is not None
-        self.pending_call = self.report_client.call_async(self.requests.seal_message(graph.REPORT_SERVICE, request))
-        self.pending_call.add_done_callback(lambda f: self._on_reply(f, request, status, timer))
+        future = self.report_client.call_async(self.requests.seal_message(graph.REPORT_SERVICE, request))
+        future.add_done_callback(lambda f: self._on_reply(f, request, status))
+        self.pending_calls.append(future)
 
-    def _on_reply(self, future: Any, request: Report.Request, status: RobotStatus, timer: Any) -> None:
+    def _on_reply(self, future: Any, request: Report.Request, status: RobotStatus) -> None:
         if self.busy_step != status.step or future.cancelled():
-            return  # answered already (the reply raced the timeout)
+            return  # answered already (the reply raced the timeout, or an earlier ask)
         reply = future.result()
         problem = self.replies.message_problem(graph.REPORT_SERVICE, reply)
         if problem is not None:
-            # Not the nest's answer (another server on the service answered first): ask again;
-            # the nest answers a report it has taken with the same reply.
+            # Not the nest's answer (another server on the service answered first): ask again.
             self.rejected.drop(graph.REPORT_SERVICE, f"reply: {problem}")
-            self._call(request, status, timer)
+            self._call(request, status)
             return
-        self.destroy_timer(timer)
-        self.reply = reply
-        self.busy_step = None
+        self._report_done(reply)
         self._publish(status)
 
-    def _reply_timed_out(self, status: RobotStatus, timer: Any) -> None:
+    def _reply_timed_out(self, status: RobotStatus) -> None:
         if self.busy_step != status.step:
             return
-        self.destroy_timer(timer)
-        self.pending_call.cancel()
         self.rejected.drop(graph.REPORT_SERVICE, "no reply within ros.report_timeout_s: the report counts as lost")
-        self.reply = None
-        self.busy_step = None
+        self._report_done(None)
         self._publish(status)
+
+    def _report_done(self, reply: Report.Response | None) -> None:
+        for timer in self.report_timers:
+            self.destroy_timer(timer)
+        for future in self.pending_calls:
+            if not future.done():
+                future.cancel()
+        self.report_timers, self.pending_calls = [], []
+        self.reply = reply
+        self.busy_step = None
 
     def _publish(self, status: RobotStatus) -> None:
         self.answer(status)

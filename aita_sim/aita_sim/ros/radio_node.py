@@ -75,6 +75,9 @@ class RadioNode(Node):
         if problem is not None:
             self.rejected.drop(graph.SENSING, problem)
             return
+        if msg.step <= self.delivered_up_to:
+            # The world sends a step again (a slow robot, a nest coming back): delivered once.
+            return
         self.steps[int(msg.step)] = msg
         self.first_seen.setdefault(int(msg.step), time.perf_counter())
         self._try(int(msg.step))

@@ -90,6 +90,8 @@ class WorldNode(Node):
         # The nest outage: which nest instance (its PID) is up, and what the step waits for.
         self.faults = exp.world.faults
         self.nest_pid: int | None = None
+        self.nest_heard = 0  # the newest step the announcing nest says it heard
+        self.last_sensing: WorldSensing | None = None
         self.old_nest_pid: int | None = None
         self.holding: str | None = None  # "down" | "up" | "respawned" while a transition runs
         self.control: queue.Queue[str] = queue.Queue()
@@ -125,6 +127,7 @@ class WorldNode(Node):
 
     def _on_nest_ready(self, msg: NestReady) -> None:
         self.nest_pid = int(msg.pid)
+        self.nest_heard = int(msg.step)
 
     def _hold(self) -> bool:
         """True while a nest outage's transition is still in progress."""
@@ -136,6 +139,12 @@ class WorldNode(Node):
             self.holding = "respawned" if self.holding == "up" else None
         if self.holding == "respawned":
             if self.nest_pid is None or self.nest_pid == self.old_nest_pid or not self._graph_ready():
+                return True
+            if self.nest_heard < self.world.state.step - 1 and self.last_sensing is not None:
+                # The new nest must hear the world's steps before the next one goes out: the
+                # match count may still hold the dead nest's reader, so ask with the last step
+                # (robots and radio have done it; the nest only learns the step).
+                self.sensing_pub.publish(self.last_sensing)
                 return True
             self.holding = None
         return False
@@ -198,8 +207,8 @@ class WorldNode(Node):
 
     def _send_sensing(self) -> None:
         w, s = self.world, self.world.state
-        self.sensing_pub.publish(messages.sensing(s, w.live, w.areas(), not self.schedule.nest_reachable(s.step),
-                                                  self.dt))
+        self.last_sensing = messages.sensing(s, w.live, w.areas(), not self.schedule.nest_reachable(s.step), self.dt)
+        self.sensing_pub.publish(self.last_sensing)
 
     def _on_statuses(self, msg: RobotStatuses) -> None:
         if not self.started or self.finished:
