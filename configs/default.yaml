@@ -118,6 +118,9 @@ ros:
   # Steps per topic the recorder remembers to drop duplicates (bounded memory; a replay older
   # than this would be recorded twice).
   duplicate_window: 256
+  # Robot processes on other hosts: null (every process here), or what `aita run --hosts
+  # HOSTS.yaml` reads: {self: {address: A}, hosts: [{name, address, launch, robots, bin}]}.
+  hosts: null
 
 # AITA, shared by CAITA (the nest runs it), DAITA and the abstract model.
 aita:

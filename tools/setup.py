@@ -20,5 +20,6 @@ setup(
     description="The aita command: launcher, recorder, DDS containment, topic/node/bag inspection, benchmarks.",
     license="MIT",
     entry_points={"console_scripts": ["aita = aita_tools.cli:main", "recorder_node = aita_tools.recorder_node:main",
-                                      "foxglove_bridge_node = aita_tools.foxglove_bridge_node:main"]},
+                                      "foxglove_bridge_node = aita_tools.foxglove_bridge_node:main",
+                                      "remote_group = aita_tools.remote_group:main"]},
 )

@@ -36,6 +36,7 @@ gets the latest one.
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 CLOCK = "/clock"
@@ -92,12 +93,21 @@ def recorded_topics(robots: int, uses_nest: bool) -> dict[str, str]:
     return topics
 
 
-def robot_groups(robots: int, per_process: int, alone: tuple[int, ...] = ()) -> list[list[int]]:
+def robot_groups(robots: int, per_process: int, alone: tuple[int, ...] = (),
+                 remote: Sequence[Sequence[int]] = ()) -> list[list[int]]:
     """The robots each robot process hosts: every robot in ``alone`` (those the fault
-    schedule kills) in a process of its own, the others ``per_process`` at a time."""
+    schedule kills) in a process of its own, the others ``per_process`` at a time, each
+    remote host's robots (``remote``, see :mod:`aita_allocators.placement`) in processes of
+    their own after this host's."""
     single = sorted(set(alone))
-    others = [r for r in range(robots) if r not in single]
-    return [[r] for r in single] + [others[i:i + per_process] for i in range(0, len(others), per_process)]
+    away = {r for host in remote for r in host}
+    hosts = [[r for r in range(robots) if r not in away]] + [sorted(host) for host in remote]
+    groups: list[list[int]] = []
+    for members in hosts:
+        groups += [[r] for r in members if r in single]
+        others = [r for r in members if r not in single]
+        groups += [others[i:i + per_process] for i in range(0, len(others), per_process)]
+    return groups
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,7 @@ from aita_allocators.algorithms import available, make_params
 from aita_allocators.core.aita import AitaParams
 from aita_allocators.core.demand import DemandParams
 from aita_allocators.core.typed_config import ConfigError, build, require, sub
+from aita_allocators.placement import Hosts
 
 
 @dataclass(frozen=True)
@@ -81,6 +82,8 @@ class RosParams:
     respawn_nest: bool
     # Steps per topic the recorder remembers to drop duplicate messages.
     duplicate_window: int
+    # Robot processes on other hosts (null: every process on this host).
+    hosts: Hosts | None
 
     def validate(self, prefix: str) -> None:
         require(self.robots_per_process >= 1, sub(prefix, "robots_per_process"), "must be >= 1")
@@ -122,8 +125,11 @@ def run_config_from_mapping(data: Mapping[str, Any]) -> RunConfig:
     if not isinstance(allocators, Mapping) or run.allocator not in allocators:
         raise ConfigError(f"allocators.{run.allocator}", "missing section for the chosen allocator")
     aita = section(data, "aita")
+    ros = build(RosParams, section(data, "ros"), "ros")
+    if ros.hosts is not None:
+        ros.hosts.check_robots(run.robots, "ros.hosts")
     return RunConfig(run=run, demand=build(DemandParams, section(data, "demand"), "demand"),
                      record=build(RecordParams, section(data, "record"), "record"),
-                     ros=build(RosParams, section(data, "ros"), "ros"),
+                     ros=ros,
                      aita=build(AitaParams, aita, "aita"),
                      allocator_params=make_params(run.allocator, allocators[run.allocator], aita))

@@ -169,6 +169,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="serve the live run to the Foxglove app (its WebSocket protocol) on this port")
     run.add_argument("--foxglove-host", default="127.0.0.1", metavar="HOST",
                      help="address the Foxglove server listens on (default 127.0.0.1: this host only)")
+    run.add_argument("--hosts", metavar="HOSTS.yaml",
+                     help="run robot processes on other hosts (self: {address}, hosts: [{name, address, launch, "
+                          "robots}]); DDS reaches those addresses only")
 
     model = add("model", "Cornejo's abstract model: convergence of AITA without an arena.", _model)
     from aita_tools import model_command

@@ -81,15 +81,34 @@ def apply_overrides(data: dict[str, Any], overrides: Iterable[str]) -> dict[str,
     return out
 
 
+def load_hosts(path: str | Path) -> dict[str, Any]:
+    """The mapping of a hosts file (``aita run --hosts HOSTS.yaml``), unvalidated."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as error:
+        raise UserError(f"--hosts {path}: cannot read it ({error.strerror})") from None
+    except (yaml.YAMLError, UnicodeDecodeError):
+        raise UserError(f"--hosts {path}: not a YAML file") from None
+    if not isinstance(data, dict):
+        raise UserError(f"--hosts {path}: must be a mapping (self: and hosts:)")
+    return data
+
+
 def load_experiment(config: str, overrides: list[str], allocator: str | None = None, robots: int | None = None,
-                    seed: int | None = None, steps: int | None = None) -> Experiment:
-    """Read, override and validate a config; errors name the key."""
+                    seed: int | None = None, steps: int | None = None, hosts: str | None = None) -> Experiment:
+    """Read, override and validate a config (and a hosts file, into ``ros.hosts``); errors
+    name the key, and the hosts file for its own keys."""
     data = apply_overrides(load(config_path(config)), overrides)
     run = data.setdefault("run", {})
     for key, value in (("allocator", allocator), ("robots", robots), ("seed", seed), ("max_steps", steps)):
         if value is not None:
             run[key] = value
+    if hosts is not None:
+        data.setdefault("ros", {})["hosts"] = load_hosts(hosts)
     try:
         return experiment_from_mapping(data)
     except ConfigError as error:
+        if hosts is not None and error.key.startswith("ros.hosts."):
+            raise UserError(f"--hosts {hosts}: {str(error).removeprefix('ros.hosts.')}") from None
         raise UserError(f"config: {error}") from None

@@ -31,6 +31,9 @@ def use_domain(args: argparse.Namespace) -> None:
         if not marker.is_file():
             raise UserError(f"{args.run}: no ros_domain file (was it run with --engine ros?)")
         os.environ["ROS_DOMAIN_ID"] = marker.read_text().strip()
+        profile = Path(args.run) / "dds" / "self.xml"
+        if profile.is_file():  # a node set across hosts: DDS reaches its hosts, not loopback
+            os.environ[dds.PROFILE_VARIABLE] = str(profile.resolve())
     elif getattr(args, "domain", None) is not None:
         os.environ["ROS_DOMAIN_ID"] = str(args.domain)
     elif not os.environ.get("ROS_DOMAIN_ID"):

@@ -7,9 +7,15 @@ for the complete graph before stepping. Children die with the launcher (PR_SET_P
 and run on this run's own ROS domain, on loopback only. The run's key (``run.key``, see
 :mod:`aita_allocators.ros.seal`) is written before the first process starts and removed
 when the last has stopped.
+
+With ``ros.hosts`` (``aita run --hosts``), the robot groups placed on other hosts are
+started through each host's launch prefix as :mod:`aita_tools.remote_group` processes, fed the
+run on their stdin and stopped by closing it; DDS is opened to the named hosts' addresses
+only (RUN/dds/HOST.xml, see :func:`aita_allocators.ros.dds.hosts_profile`).
 """
 from __future__ import annotations
 
+import os
 import queue
 import subprocess
 import sys
@@ -21,14 +27,17 @@ from typing import Any
 
 import yaml
 
-from aita_allocators import graph
+from aita_allocators.placement import Hosts, RemoteHost
 from aita_allocators.ros import dds
+from aita_allocators.ros.pinning import REJECTED_DIR
 from aita_allocators.ros.seal import create_run_key
 from aita_sim.engine.progress import RunProgress
 from aita_sim.ros import control
+from aita_sim.ros.layout import robot_processes
 from aita_tools.errors import Interrupted, UserError
 from aita_tools.interrupts import StopRequest
-from aita_tools.processes import spawn_node, stop
+from aita_tools.processes import spawn_node, spawn_remote, stop
+from aita_tools.remote_group import REJECTED_LINE, Bundle
 from aita_tools.resident_memory import ResidentMemorySampler
 from aita_tools.shm import clean_shm, shm_files
 
@@ -45,6 +54,7 @@ class NodeSet:
     log_dir: Path
     processes: dict[str, subprocess.Popen[bytes]] = field(default_factory=dict)
     logs: dict[str, Path] = field(default_factory=dict)
+    remote: set[str] = field(default_factory=set)  # names of processes on other hosts
 
     def launch(self, name: str, executable: str, *args: str) -> None:
         """Start one node process; its output goes to logs/NAME.log (the world's stdout is
@@ -60,6 +70,25 @@ class NodeSet:
         except FileNotFoundError as error:
             raise UserError(str(error)) from None
 
+    def launch_remote(self, name: str, host: RemoteHost, robots: list[int], bundle: Bundle) -> None:
+        """Start one robot process on another host through its launch prefix and hand it the
+        run on its stdin; its stdout brings back its dropped-message counts."""
+        log = self.log_dir / f"{name}.log"
+        self.logs[name] = log
+        executable = str(Path(host.bin or Path(sys.executable).parent) / "remote_group")
+        try:
+            process = spawn_remote([*host.launch, executable, "--robots", ",".join(map(str, robots))],
+                                   stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=log.open("ab"))
+        except OSError as error:
+            raise UserError(f"ros.hosts: host {host.name}: cannot run {host.launch[0]!r} ({error.strerror})") from None
+        assert process.stdin is not None
+        process.stdin.write(bundle.to_line())
+        process.stdin.flush()
+        self.processes[name] = process
+        self.remote.add(name)
+        folder = self.log_dir.parent / REJECTED_DIR
+        threading.Thread(target=_collect_rejections, args=(process, folder, f"{host.name}-{name}"), daemon=True).start()
+
     def tell_world(self, line: str) -> None:
         """One line on the world's stdin."""
         stdin = self.processes["world"].stdin
@@ -68,9 +97,27 @@ class NodeSet:
         stdin.flush()
 
     def stop_all(self) -> None:
-        """Stop every process by PID (world first, recorder last so it gets everything)."""
+        """Stop every process by PID (world first, recorder last so it gets everything); a
+        remote one is first asked to stop by closing its stdin."""
         for name in sorted(self.processes, key=lambda n: (n == "recorder", n != "world")):
-            stop(self.processes[name])
+            process = self.processes[name]
+            if name in self.remote and process.stdin is not None and not process.stdin.closed:
+                try:
+                    process.stdin.close()
+                    process.wait(timeout=10)
+                except (OSError, subprocess.TimeoutExpired):
+                    pass
+            stop(process)
+
+
+def _collect_rejections(process: subprocess.Popen[bytes], folder: Path, name: str) -> None:
+    # A remote process prints its robots' dropped-message counts as it stops.
+    assert process.stdout is not None
+    for i, raw in enumerate(process.stdout):
+        line = raw.decode(errors="replace")
+        if line.startswith(REJECTED_LINE):
+            folder.mkdir(exist_ok=True)
+            (folder / f"{name}-{i}.json").write_text(line[len(REJECTED_LINE):].strip())
 
 
 def write_params_file(exp: Any, config_file: Path, path: Path) -> Path:
@@ -83,8 +130,9 @@ def write_params_file(exp: Any, config_file: Path, path: Path) -> Path:
     return path
 
 
-def start(exp: Any, out: Path) -> NodeSet:
-    """Start the node set of a run whose folder (config.yaml) is ``out``."""
+def start(exp: Any, out: Path, bundles: dict[str, Bundle] | None = None) -> NodeSet:
+    """Start the node set of a run whose folder (config.yaml) is ``out``; ``bundles``: what
+    each remote host's processes get on their stdin (``ros.hosts``)."""
     from aita_allocators.algorithms import available
 
     config = (out / "config.yaml").resolve()
@@ -102,11 +150,45 @@ def start(exp: Any, out: Path) -> NodeSet:
     # Robots scheduled to fail get a process of their own, so killing it kills only them.
     faults = exp.world.faults
     doomed = faults.fail_robots if faults.fail_at is not None else ()
-    for ids in graph.robot_groups(exp.run.robots, exp.ros.robots_per_process, doomed):
+    hosts: Hosts | None = exp.ros.hosts
+    placed = {} if hosts is None else {r: host for host in hosts.hosts for r in hosts.placed()[host.name]}
+    for ids in robot_processes(exp):
         name = f"robot_{ids[0]}" if ids[0] in doomed else f"robots_{ids[0]}-{ids[-1]}"
-        nodes.launch(name, "robot_node", "--robots", ",".join(str(r) for r in ids))
+        host = placed.get(ids[0])
+        if host is None:
+            nodes.launch(name, "robot_node", "--robots", ",".join(str(r) for r in ids))
+        else:
+            assert bundles is not None
+            nodes.launch_remote(name, host, ids, bundles[host.name])
     nodes.launch("world", "world_node")
     return nodes
+
+
+def host_profiles(exp: Any, out: Path) -> dict[str, str]:
+    """For a node set across hosts (``ros.hosts``): check this host's address, write every
+    host's DDS profile to RUN/dds/HOST.xml, point this process (and so its children) at its
+    own, and return the remote hosts' profiles by name. Nothing without ``ros.hosts``."""
+    hosts: Hosts | None = exp.ros.hosts
+    if hosts is None:
+        return {}
+    import socket
+
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
+        try:
+            probe.bind((hosts.here.address, 0))
+        except OSError:
+            raise UserError(f"ros.hosts.self.address: {hosts.here.address} is not an address of this host") from None
+    folder = out / "dds"
+    folder.mkdir(exist_ok=True)
+    # Fast DDS probes this many participant ports per peer: every process of the run, the
+    # inspection commands and a bridge fit.
+    ports = len(robot_processes(exp)) + 16
+    profiles = {}
+    for name, address in [("self", hosts.here.address), *((h.name, h.address) for h in hosts.hosts)]:
+        profiles[name] = dds.hosts_profile(address, hosts.addresses(), ports)
+        (folder / f"{name}.xml").write_text(profiles[name])
+    os.environ[dds.PROFILE_VARIABLE] = str((folder / "self.xml").resolve())
+    return {name: text for name, text in profiles.items() if name != "self"}
 
 
 def _fail(nodes: NodeSet, why: str) -> UserError:
@@ -146,6 +228,7 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
     it is never among the readers the world waits for)."""
     if foxglove is not None:
         foxglove.check_free()
+    profiles = host_profiles(exp, Path(out))
     containment = dds.contain()
     (Path(out) / "ros_domain").write_text(f"{containment.domain_id}\n")
     print(f"ROS domain {containment.domain_id}: inspect the live run with 'aita node list --run {out}'",
@@ -155,7 +238,13 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
     # The run's key: its nodes seal what they send with it and hear nothing else; it lives
     # only as long as the run.
     key = create_run_key(Path(out))
-    nodes = start(exp, Path(out))
+    bundles = {name: Bundle(config=(Path(out) / "config.yaml").read_text(), key=key.read_bytes().hex(),
+                            domain=containment.domain_id, profile=profile) for name, profile in profiles.items()}
+    try:
+        nodes = start(exp, Path(out), bundles)
+    except BaseException:
+        key.unlink(missing_ok=True)
+        raise
     world = nodes.processes["world"]
     bar = RunProgress(exp, f"ros {exp.run.allocator} x{exp.run.robots}", enabled=progress)
     wall = None

@@ -40,6 +40,14 @@ def spawn_node(executable: str, args: Sequence[str], **popen: Any) -> subprocess
                             preexec_fn=_die_with_parent, **popen)
 
 
+def spawn_remote(command: Sequence[str], **popen: Any) -> subprocess.Popen[bytes]:
+    """Start a command that runs a node process on another host (a launch prefix and what it
+    runs there), unbuffered, as a child that dies with us. Killing it need not stop the remote
+    side: the remote process stops when this child's stdin closes."""
+    return subprocess.Popen(list(command), env={**os.environ, "PYTHONUNBUFFERED": "1"},
+                            preexec_fn=_die_with_parent, **popen)
+
+
 def stop(process: subprocess.Popen[bytes], timeout_s: float = 5.0) -> int:
     """Stop one child by PID: SIGINT, then SIGTERM, then SIGKILL; returns its exit code."""
     for sig in (signal.SIGINT, signal.SIGTERM):

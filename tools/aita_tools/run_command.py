@@ -23,7 +23,9 @@ def main(args: argparse.Namespace) -> int:
     """Run, then write the summary and the arena figure; print where they are."""
     from aita_sim import run_folder
 
-    exp = load_experiment(args.config, args.set, args.allocator, args.robots, args.seed, args.steps)
+    if args.hosts is not None and args.engine != "ros":
+        raise UserError("--hosts places ROS node processes: use it with --engine ros")
+    exp = load_experiment(args.config, args.set, args.allocator, args.robots, args.seed, args.steps, args.hosts)
     foxglove = None
     if args.foxglove is not None:
         if args.engine != "ros":

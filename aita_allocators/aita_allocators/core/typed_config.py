@@ -39,6 +39,9 @@ def _convert(value: Any, hint: Any, key: str) -> Any:
     if origin in (typing.Union, types.UnionType):
         if value is None and type(None) in args:
             return None
+        options = [a for a in args if a is not type(None)]
+        if len(options) == 1:  # X | None: X's own error says more than "fits none"
+            return _convert(value, options[0], key)
         errors = []
         for option in args:
             if option is type(None):
@@ -89,7 +92,8 @@ def build(cls: type[T], data: Any, prefix: str = "") -> T:
     if not isinstance(data, Mapping):
         raise ConfigError(where, f"must be a mapping, got {data!r}")
     hints = typing.get_type_hints(cls)
-    fields = {f.name: f for f in dataclasses.fields(typing.cast(Any, cls)) if f.init}
+    # A field's YAML key is its name, or metadata["key"] where the name cannot be (``self``).
+    fields = {f.metadata.get("key", f.name): f for f in dataclasses.fields(typing.cast(Any, cls)) if f.init}
     unknown = sorted(set(data) - set(fields))
     if unknown:
         raise ConfigError(f"{prefix + '.' if prefix else ''}{unknown[0]}",
@@ -101,7 +105,7 @@ def build(cls: type[T], data: Any, prefix: str = "") -> T:
             if field.default is not dataclasses.MISSING or field.default_factory is not dataclasses.MISSING:
                 continue
             raise ConfigError(key, "missing")
-        values[name] = _convert(data[name], hints[name], key)
+        values[field.name] = _convert(data[name], hints[field.name], key)
     obj = cls(**values)
     validate = getattr(obj, "validate", None)
     if validate is not None:

@@ -2,21 +2,25 @@
 
 Every entry point that may start a ROS 2 participant calls :func:`contain` before
 ``rclpy.init()``. Child processes inherit the environment it sets, so a launcher calls it
-once and all its nodes share the run's domain. ``AITA_MULTI_HOST=1`` switches containment
-off for users who really run a swarm across several hosts.
+once and all its nodes share the run's domain.
+
+A node set across hosts (``aita run --hosts``) is the one exception: the launcher writes each
+host a profile (:func:`hosts_profile`) that opens DDS to the named hosts' addresses and no
+other (unicast discovery to those peers only, no multicast, transports bound to the host's own
+address), and points ``AITA_DDS_PROFILE`` at it.
 """
 from __future__ import annotations
 
 import fcntl
 import os
 import tempfile
-from collections.abc import MutableMapping
+from collections.abc import MutableMapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TextIO
 
 PROFILE_FILE = Path(__file__).with_name("fastdds_localhost.xml")
-MULTI_HOST_VARIABLE = "AITA_MULTI_HOST"
+PROFILE_VARIABLE = "AITA_DDS_PROFILE"
 # Fast DDS maps a domain to UDP ports; ids above 232 overflow the port range.
 DOMAIN_RANGE = range(1, 233)
 _LOCK_DIR = Path(tempfile.gettempdir()) / "aita-ros-domains"
@@ -62,10 +66,71 @@ def contain(env: MutableMapping[str, str] | None = None) -> Containment:
         domain, claim = _claim_free_domain()
         env["ROS_DOMAIN_ID"] = str(domain)
     domain = int(env["ROS_DOMAIN_ID"])
-    if env.get(MULTI_HOST_VARIABLE, "") == "1":
-        return Containment(domain_id=domain, localhost_only=False, profile=None, claim=claim)
+    # Peers come from the profile only, never from the user's environment.
+    env.pop("ROS_STATIC_PEERS", None)
+    hosts = env.get(PROFILE_VARIABLE, "").strip()
+    if hosts:
+        # The middleware takes the profile as it is (no ROS discovery range on top of it).
+        env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SYSTEM_DEFAULT"
+        env["FASTRTPS_DEFAULT_PROFILES_FILE"] = env["FASTDDS_DEFAULT_PROFILES_FILE"] = hosts
+        env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
+        return Containment(domain_id=domain, localhost_only=False, profile=Path(hosts), claim=claim)
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     env["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(PROFILE_FILE)
     env["FASTDDS_DEFAULT_PROFILES_FILE"] = str(PROFILE_FILE)
     env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
     return Containment(domain_id=domain, localhost_only=True, profile=PROFILE_FILE, claim=claim)
+
+
+def _locator(address: str, indent: str) -> str:
+    return f"{indent}<locator><udpv4><address>{address}</address></udpv4></locator>"
+
+
+def hosts_profile(own: str, hosts: Sequence[str], max_processes: int) -> str:
+    """The Fast DDS profile of one host of a node set across hosts: UDP on ``own`` address
+    only, discovery unicast to ``hosts`` (every host's address, this one's included) and to
+    nobody else, no multicast; shared memory between this host's own processes. Each host is
+    probed for ``max_processes`` participants (Fast DDS's initial-peer port range)."""
+    peers = "\n".join(_locator(address, " " * 12) for address in hosts)
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<!-- A node set across hosts, as seen from {own}: DDS reaches the named hosts only. -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>aita_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>aita_udp_hosts</transport_id>
+        <type>UDPv4</type>
+        <maxInitialPeersRange>{max_processes}</maxInitialPeersRange>
+        <interfaceWhiteList>
+          <address>{own}</address>
+        </interfaceWhiteList>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="aita_hosts" is_default_profile="true">
+      <rtps>
+        <userTransports>
+          <transport_id>aita_shm</transport_id>
+          <transport_id>aita_udp_hosts</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+{_locator(own, " " * 12)}
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+{peers}
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
+"""

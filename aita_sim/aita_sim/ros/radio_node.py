@@ -27,6 +27,7 @@ from aita_allocators.ros.validate import Rejections, sensing_problem, status_pro
 from aita_msgs.msg import RadioDelivery, RadioStats, RobotStatus, RobotStatuses, WorldSensing
 from aita_sim.radio import Medium
 from aita_sim.recording import messages
+from aita_sim.ros.layout import robot_processes
 from aita_sim.ros.parameters import declared_experiment
 
 
@@ -45,9 +46,7 @@ class RadioNode(Node):
         self.rejected = Rejections(self.get_logger())
         self.delivery_pub = SealedPublisher(self, RadioDelivery, graph.DELIVERY, qos.LOCKSTEP, self.key)
         self.stats_pub = SealedPublisher(self, RadioStats, graph.RADIO_STATS, qos.COUNTERS, self.key)
-        faults = exp.world.faults
-        self.groups = len(graph.robot_groups(self.n, exp.ros.robots_per_process,
-                                             faults.fail_robots if faults.fail_at is not None else ()))
+        self.groups = len(robot_processes(exp))
         subscribe_sealed(self, RobotStatuses, graph.STATUSES, self._on_statuses, qos.LOCKSTEP, self.key,
                          self.rejected)
         self.step_sub: Any = None

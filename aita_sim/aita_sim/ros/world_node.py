@@ -45,6 +45,7 @@ from aita_allocators.ros.validate import Rejections, status_problem
 from aita_msgs.msg import DemandSupply, NestReady, RobotStatus, RobotStatuses, WorldSensing, WorldSnapshot, WorldStep
 from aita_sim.recording import messages
 from aita_sim.ros import control
+from aita_sim.ros.layout import robot_processes
 from aita_sim.ros.parameters import declared_experiment
 from aita_sim.ros.viewers import poses_and_markers
 from aita_sim.schedule import NestEvent, Schedule
@@ -77,9 +78,7 @@ class WorldNode(Node):
         self.poses_pub = self.create_publisher(PoseArray, graph.POSES, qos.VIEWER)
         self.markers_pub = self.create_publisher(MarkerArray, graph.MARKERS, qos.VIEWER)
         subscribe_sealed(self, RobotStatuses, graph.STATUSES, self._on_statuses, qos.LOCKSTEP, key, self.rejected)
-        faults = exp.world.faults
-        self.groups = len(graph.robot_groups(self.n, exp.ros.robots_per_process,
-                                             faults.fail_robots if faults.fail_at is not None else ()))
+        self.groups = len(robot_processes(exp))
         self.answers: dict[int, RobotStatus] = {}
         self.responsive = np.ones(self.n, bool)
         self.last = {"task": self.world.state.task.copy(), "state": self.world.state.state.copy(),

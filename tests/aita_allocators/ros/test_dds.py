@@ -43,11 +43,31 @@ def test_concurrent_runs_get_distinct_domains() -> None:
     second.claim.close()  # type: ignore[union-attr]
 
 
-def test_multi_host_opt_out_leaves_discovery_alone() -> None:
-    env = {dds.MULTI_HOST_VARIABLE: "1", "ROS_DOMAIN_ID": "5"}
+def test_a_node_set_across_hosts_takes_the_launchers_profile_and_no_other_peers() -> None:
+    env = {dds.PROFILE_VARIABLE: "/run/x/dds/self.xml", "ROS_DOMAIN_ID": "5", "ROS_STATIC_PEERS": "192.168.1.9"}
     result = dds.contain(env)
-    assert not result.localhost_only
-    assert "ROS_AUTOMATIC_DISCOVERY_RANGE" not in env and "FASTRTPS_DEFAULT_PROFILES_FILE" not in env
+    assert not result.localhost_only and result.profile == Path("/run/x/dds/self.xml")
+    assert env["FASTDDS_DEFAULT_PROFILES_FILE"] == env["FASTRTPS_DEFAULT_PROFILES_FILE"] == "/run/x/dds/self.xml"
+    # The middleware applies the profile as it is; the user's static peers are not added.
+    assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SYSTEM_DEFAULT" and "ROS_STATIC_PEERS" not in env
+
+
+def test_a_hosts_profile_names_the_hosts_addresses_and_nothing_else() -> None:
+    import xml.etree.ElementTree as ET
+
+    text = dds.hosts_profile("10.0.0.1", ["10.0.0.1", "10.0.0.2"], 24)
+    root = ET.fromstring(text)
+    addresses = {e.text for e in root.iter() if e.tag.endswith("address")}
+    assert addresses == {"10.0.0.1", "10.0.0.2"}
+    tags = {e.tag.split("}")[1] for e in root.iter()}
+    # No builtin transports (they would bind every interface), no multicast locators.
+    assert "<useBuiltinTransports>false</useBuiltinTransports>" in text
+    assert not any("ulticast" in tag for tag in tags)
+    unicast = [e for e in root.iter() if e.tag.endswith("metatrafficUnicastLocatorList")]
+    assert [a.text for a in unicast[0].iter() if a.tag.endswith("address")] == ["10.0.0.1"]
+    whitelist = [e for e in root.iter() if e.tag.endswith("interfaceWhiteList")]
+    assert [a.text for a in whitelist[0]] == ["10.0.0.1"]
+    assert "<maxInitialPeersRange>24</maxInitialPeersRange>" in text
 
 
 NODE = textwrap.dedent("""

@@ -1,0 +1,17 @@
+"""The robot processes of a run: which robots each one hosts, on which host. The launcher
+starts them; the world and the radio count them before the first step."""
+from __future__ import annotations
+
+from typing import Any
+
+from aita_allocators import graph
+from aita_allocators.placement import remote_robots
+
+
+def robot_processes(exp: Any) -> list[list[int]]:
+    """Every robot process's robots: robots the fault schedule kills alone, the others
+    ``ros.robots_per_process`` at a time, no process spanning two hosts (``ros.hosts``)."""
+    faults = exp.world.faults
+    return graph.robot_groups(exp.run.robots, exp.ros.robots_per_process,
+                              faults.fail_robots if faults.fail_at is not None else (),
+                              remote_robots(exp.ros.hosts))

@@ -1,0 +1,44 @@
+"""Robot placement across hosts: the robots a hosts file names, and the processes they get."""
+from __future__ import annotations
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from aita_allocators.core.typed_config import ConfigError, build
+from aita_allocators.graph import robot_groups
+from aita_allocators.placement import Hosts, parse_robots
+
+
+def test_robot_lists_and_ranges() -> None:
+    assert parse_robots("5-9", "k") == (5, 6, 7, 8, 9)
+    assert parse_robots("0, 3,7-8", "k") == (0, 3, 7, 8)
+    for bad, why in (("9-5", "low to high"), ("a-b", "not a list"), ("1,1", "twice"), ("", "not a list")):
+        with pytest.raises(ConfigError, match=why):
+            parse_robots(bad, "k")
+
+
+def test_the_yaml_key_self_is_this_host() -> None:
+    hosts = build(Hosts, {"self": {"address": "10.0.0.1"},
+                          "hosts": [{"name": "b", "address": "10.0.0.2", "launch": ["ssh", "b"], "robots": "2-3"}]},
+                  "ros.hosts")
+    assert hosts.here.address == "10.0.0.1" and hosts.placed() == {"b": (2, 3)}
+    assert hosts.addresses() == ["10.0.0.1", "10.0.0.2"]
+
+
+@given(robots=st.integers(1, 40), per_process=st.integers(1, 8), data=st.data())
+def test_every_robot_is_in_one_process_and_no_process_spans_two_hosts(robots: int, per_process: int,
+                                                                      data: st.DataObject) -> None:
+    ids = list(range(robots))
+    shuffled = data.draw(st.permutations(ids))
+    cut = sorted(data.draw(st.lists(st.integers(0, robots), max_size=3)))
+    parts = [shuffled[a:b] for a, b in zip([0, *cut], [*cut, robots])]
+    remote = [p for p in parts[1:] if p]
+    alone = tuple(data.draw(st.lists(st.sampled_from(ids), max_size=3, unique=True)))
+    groups = robot_groups(robots, per_process, alone, remote)
+    assert sorted(r for g in groups for r in g) == ids
+    host_of = {r: i + 1 for i, host in enumerate(remote) for r in host}
+    for group in groups:
+        assert len({host_of.get(r, 0) for r in group}) == 1
+        assert len(group) <= per_process
+        assert not (set(group) & set(alone)) or len(group) == 1
