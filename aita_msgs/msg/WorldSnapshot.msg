@@ -31,8 +31,12 @@ bool[] robot_carrying
 bool[] robot_active
 # Distance each robot has travelled since the start (metres).
 float32[] robot_distance
-# Task switches of each robot since the start.
-uint32[] robot_switches
+# Changes of each robot's activity since the start (the task it works, or idle): going idle
+# and back counts twice.
+uint32[] robot_activity_changes
+# Changes of each robot's task label since the start, as the thesis counts task switches: a
+# resting robot keeps its label, so going idle and back to the same task is no switch.
+uint32[] robot_task_changes
 # Resource x positions (metres; carried resources sit on their robot).
 float32[] resource_x
 # Resource y positions (metres).

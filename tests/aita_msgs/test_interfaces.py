@@ -84,7 +84,8 @@ def test_world_snapshot_carries_flat_arrays() -> None:
     snap.robot_carrying = [bool(b) for b in rng.integers(0, 2, n)]
     snap.robot_active = [True] * n
     snap.robot_distance = np.zeros(n, np.float32)
-    snap.robot_switches = np.zeros(n, np.uint32)
+    snap.robot_activity_changes = np.zeros(n, np.uint32)
+    snap.robot_task_changes = np.zeros(n, np.uint32)
     snap.resource_x = rng.uniform(-5, 5, m).astype(np.float32)
     snap.resource_y = rng.uniform(-3.5, 3.5, m).astype(np.float32)
     snap.resource_stage = rng.integers(0, 4, m).astype(np.uint8)

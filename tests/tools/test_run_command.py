@@ -98,7 +98,7 @@ def test_a_bag_of_an_older_layout_is_named_and_not_replayed(tmp_path: Path) -> N
                 "--out", str(out), "--quiet", "--no-figures").returncode == 0
     meta_path = out / "bag" / "metadata.yaml"
     meta = yaml.safe_load(meta_path.read_text())
-    assert meta["rosbag2_bagfile_information"]["custom_data"] == {"aita_bag_format": "3"}
+    assert meta["rosbag2_bagfile_information"]["custom_data"] == {"aita_bag_format": "4"}
     del meta["rosbag2_bagfile_information"]["custom_data"]  # as bags before the format key
     meta_path.write_text(yaml.safe_dump(meta))
     played = aita("bag", "play", str(out), "--limit", "1")

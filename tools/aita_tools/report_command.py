@@ -14,7 +14,9 @@ import yaml
 from aita_tools.errors import UserError
 
 METRICS = [("completion_step", "completion step", "{:.0f}"), ("mean_squared_error", "mean squared error", "{:.1f}"),
-           ("total_distance_m", "distance (m)", "{:.0f}"), ("task_switches_mean", "switches per robot", "{:.1f}"),
+           ("mean_squared_error_10", "squared error, every 10th step", "{:.1f}"),
+           ("total_distance_m", "distance (m)", "{:.0f}"), ("task_switches_mean", "task switches per robot", "{:.1f}"),
+           ("activity_changes_mean", "activity changes per robot", "{:.1f}"),
            ("perception_error_mean", "perception error", "{:.2f}")]
 
 
@@ -73,7 +75,8 @@ def pivots(rows: list[dict[str, Any]]) -> str:
         return ""
     out = ["## Allocators across settings (mean over seeds)", "",
            "Settings: " + "; ".join(f"**S{i + 1}** = {s}" for i, s in enumerate(settings)) + ".", ""]
-    for key, title, fmt in METRICS[:4]:
+    across = ("completion_step", "mean_squared_error", "mean_squared_error_10", "task_switches_mean")
+    for key, title, fmt in [m for m in METRICS if m[0] in across]:
         out += [f"### {title}", "", "| allocator | " + " | ".join(f"S{i + 1}" for i in range(len(settings))) + " |",
                 "|---|" + "---|" * len(settings)]
         for allocator in allocators:

@@ -30,7 +30,8 @@ from aita_tools.errors import UserError
 from aita_tools.paths import config_path
 
 COLUMNS = ["name", "label", "allocator", "robots", "seed", "status", "completion_step", "processed",
-           "mean_squared_error", "total_distance_m", "task_switches_mean", "perception_error_mean", "steps",
+           "mean_squared_error", "mean_squared_error_10", "total_distance_m", "task_switches_mean",
+           "activity_changes_mean", "perception_error_mean", "steps",
            "wall_s", "error"]
 
 

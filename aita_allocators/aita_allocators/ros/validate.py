@@ -104,14 +104,15 @@ def delivery_problem(msg: Any, roster: int) -> str | None:
 
 
 _ROBOT_ARRAYS = ("robot_x", "robot_y", "robot_theta", "robot_task", "robot_state", "robot_carrying", "robot_active",
-                 "robot_distance", "robot_switches")
+                 "robot_distance", "robot_activity_changes", "robot_task_changes")
 _RESOURCE_ARRAYS = ("resource_x", "resource_y", "resource_stage")
 
 
 def snapshot_problem(msg: Any, roster: int | None = None) -> str | None:
     """A WorldSnapshot (live, or read from a bag): one entry per robot (of the roster, when
     known) and per resource in every array, finite positions, codes in range."""
-    robots = {len(getattr(msg, name)) for name in _ROBOT_ARRAYS}
+    # A bag of an older format lacks the newer arrays (bag format 3: one robot_switches).
+    robots = {len(getattr(msg, name)) for name in _ROBOT_ARRAYS if hasattr(msg, name)}
     resources = {len(getattr(msg, name)) for name in _RESOURCE_ARRAYS}
     if len(robots) != 1 or len(resources) != 1:
         return "robot or resource arrays of different lengths"

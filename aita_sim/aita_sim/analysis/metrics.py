@@ -2,7 +2,8 @@
 
 Files written: ``timeseries.csv`` (per step: processed, demand and robots working per task,
 squared error), ``labour.csv`` (per status step: robots idle and per task, robots per AITA
-state, perception error), ``robots.csv`` (per robot: distance, task switches), ``radio.csv``
+state, perception error), ``robots.csv`` (per robot: distance, task switches as the thesis
+counted them, activity changes; empty where an older bag lacks them), ``radio.csv``
 (per step: the radio's counts) and ``summary.json`` (the same numbers as the run's own).
 """
 from __future__ import annotations
@@ -15,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from aita_allocators.core.vocabulary import STATE_NAMES, TASK_NAMES
-from aita_sim.analysis.summary import RunSeries, read_series, summarise
+from aita_sim.analysis.summary import RunSeries, read_series, robot_counts, summarise
 
 
 def _write_csv(path: Path, header: list[str], rows: Any) -> None:
@@ -23,6 +24,10 @@ def _write_csv(path: Path, header: list[str], rows: Any) -> None:
         writer = csv.writer(handle)
         writer.writerow(header)
         writer.writerows(rows)
+
+
+def _count(value: float) -> int | str:
+    return "" if np.isnan(value) else int(value)
 
 
 def write_metrics(series: RunSeries, target: int | None, out: Path) -> dict[str, Any]:
@@ -43,9 +48,13 @@ def write_metrics(series: RunSeries, target: int | None, out: Path) -> dict[str,
                 zip(series.status_steps, series.labour_task, series.labour_state, perception)))
     if series.final is not None:
         distance = np.asarray(series.final.robot_distance, np.float64)
-        switches = np.asarray(series.final.robot_switches, np.int64)
-        _write_csv(out / "robots.csv", ["robot", "distance_m", "task_switches"],
-                   ([i, float(d), int(k)] for i, (d, k) in enumerate(zip(distance, switches))))
+        missing = np.full(distance.shape[0], np.nan)
+        switches = robot_counts(series.final, "robot_task_changes")
+        changes = robot_counts(series.final, "robot_activity_changes", "robot_switches")
+        _write_csv(out / "robots.csv", ["robot", "distance_m", "task_switches", "activity_changes"],
+                   ([i, float(d), _count(k), _count(c)] for i, (d, k, c) in
+                    enumerate(zip(distance, missing if switches is None else switches,
+                                  missing if changes is None else changes))))
     _write_csv(out / "radio.csv", ["step", "sent", "lost", "out_of_range", "dropped_capacity", "delivered"],
                series.radio_steps.astype(int).tolist())
     summary = summarise(series, target)

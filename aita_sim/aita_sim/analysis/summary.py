@@ -111,6 +111,20 @@ def _mean_or_none(values: np.ndarray) -> float | None:
     return float(values.mean()) if values.size else None
 
 
+def robot_counts(final: Any, *names: str) -> np.ndarray | None:
+    """A per-robot array of the last snapshot by the first of ``names`` it has (a bag of an
+    older format names it differently, or lacks it: None)."""
+    for name in names:
+        if final is not None and hasattr(final, name):
+            return np.asarray(getattr(final, name), np.float64)
+    return None
+
+
+def _robot_mean(final: Any, *names: str) -> float | None:
+    values = robot_counts(final, *names)
+    return float(values.mean()) if values is not None and values.size else None
+
+
 def summarise(series: RunSeries, target: int | None) -> dict[str, Any]:
     """The summary's metrics (the engine adds robots, allocator, seed, engine, wall_s)."""
     reached = np.flatnonzero(series.processed >= target) if target else np.zeros(0, np.int64)
@@ -121,8 +135,12 @@ def summarise(series: RunSeries, target: int | None) -> dict[str, Any]:
         "completion_step": int(series.steps[reached[0]]) if reached.size else None,
         "processed": int(series.processed[-1]),
         "mean_squared_error": float(squared.mean()),
+        # As the thesis sampled it: every 10th step.
+        "mean_squared_error_10": float(squared[series.steps % 10 == 0].mean()) if (series.steps % 10 == 0).any()
+        else None,
         "total_distance_m": float(np.sum(np.asarray(final.robot_distance, np.float64))) if final else None,
-        "task_switches_mean": float(np.mean(np.asarray(final.robot_switches, np.float64))) if final else None,
+        "task_switches_mean": _robot_mean(final, "robot_task_changes"),
+        "activity_changes_mean": _robot_mean(final, "robot_activity_changes", "robot_switches"),
         "perception_error_mean": _mean_or_none(perception),
         "messages": dict(series.radio),
         "steps": int(series.steps[-1]),

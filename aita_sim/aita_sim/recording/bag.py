@@ -14,10 +14,11 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
 
-# The layout of the messages a bag holds: 3 since the run's messages carry a seal after their
+# The layout of the messages a bag holds: 4 since snapshots count activity changes and task
+# switches apart, 3 since the run's messages carry a seal after their
 # step, 2 since robot statuses carry ``live`` and ``go_home`` (bags without the key are
 # format 1). Written in metadata.yaml's custom_data.
-BAG_FORMAT = "3"
+BAG_FORMAT = "4"
 BAG_FORMAT_KEY = "aita_bag_format"
 ROS_DISTRO = "jazzy"
 

@@ -51,7 +51,8 @@ def snapshot(world: WorldState, dt: float) -> WorldSnapshot:
     msg.robot_carrying = [bool(c) for c in world.carrying >= 0]
     msg.robot_active = [bool(a) for a in world.active & ~world.failed]
     msg.robot_distance = world.distance.astype(np.float32)
-    msg.robot_switches = world.switches.astype(np.uint32)
+    msg.robot_activity_changes = world.activity_changes.astype(np.uint32)
+    msg.robot_task_changes = world.task_changes.astype(np.uint32)
     msg.resource_x = world.res_pos[:, 0].astype(np.float32)
     msg.resource_y = world.res_pos[:, 1].astype(np.float32)
     msg.resource_stage = world.res_stage.astype(np.uint8)

@@ -40,7 +40,9 @@ class WorldState:
     carrying: np.ndarray  # int64 [N]: resource index or -1
     work: np.ndarray  # uint32 [N, 3]: cumulative drops per task
     distance: np.ndarray  # [N] metres travelled
-    switches: np.ndarray  # int64 [N]: changes of activity
+    activity_changes: np.ndarray  # int64 [N]: changes of activity (idle counts as one)
+    label: np.ndarray  # int8 [N]: the task last worked (NO_TASK before the first); resting keeps it
+    task_changes: np.ndarray  # int64 [N]: changes of that label (the thesis' task switches)
     active: np.ndarray  # bool [N]: in the arena (not removed)
     failed: np.ndarray  # bool [N]: broken down (stands still, never answers)
     leaving: np.ndarray  # bool [N]: removed as soon as it has dropped its load
@@ -73,7 +75,8 @@ class World:
             step=0, pos=pos, heading=heading, waypoint=pos.copy(), waypoint_step=np.full(n, -(10**9)),
             activity=np.full(n, NO_TASK, np.int8), task=np.full(n, NO_TASK, np.int8),
             state=np.zeros(n, np.int8), carrying=np.full(n, -1, np.int64), work=np.zeros((n, N_TASKS), np.uint32),
-            distance=np.zeros(n), switches=np.zeros(n, np.int64), active=np.ones(n, bool),
+            distance=np.zeros(n), activity_changes=np.zeros(n, np.int64), label=np.full(n, NO_TASK, np.int8),
+            task_changes=np.zeros(n, np.int64), active=np.ones(n, bool),
             failed=np.zeros(n, bool), leaving=np.zeros(n, bool), forage_point=np.zeros((n, 2)),
             forage_step=np.full(n, -1, np.int64),
             res_pos=self._place_resources(m), res_stage=np.full(m, RAW, np.uint8),
@@ -146,8 +149,12 @@ class World:
         working = is_working(s.state) & (s.task >= 0)
         activity = np.where(carrying, s.activity, np.where(working, s.task, NO_TASK)).astype(np.int8)
         changed = live & (activity != s.activity)
-        s.switches += changed
+        s.activity_changes += changed
         s.activity = activity
+        # The thesis' task switch: a new label, not the first one; a resting robot keeps its label.
+        relabelled = live & (activity >= 0) & (activity != s.label)
+        s.task_changes += relabelled & (s.label >= 0)
+        s.label = np.where(relabelled, activity, s.label).astype(np.int8)
 
         box, key = Box(a.half_width, a.half_height, a.areas), self.rng.seed_key
         goals = GoalParams(p.radius, p.waypoint_reached, p.waypoint_timeout, p.forage_memory_steps,

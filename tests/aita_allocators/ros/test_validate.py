@@ -93,7 +93,8 @@ def test_snapshots_of_unequal_arrays_are_named() -> None:
 
     good = WorldSnapshot(step=5, robot_x=[0.0] * 3, robot_y=[0.0] * 3, robot_theta=[0.0] * 3, robot_task=[0, 1, -1],
                          robot_state=[4, 4, 0], robot_carrying=[False] * 3, robot_active=[True] * 3,
-                         robot_distance=[0.0] * 3, robot_switches=[0] * 3, resource_x=[1.0, 2.0],
+                         robot_distance=[0.0] * 3, robot_activity_changes=[0] * 3,
+                         robot_task_changes=[0] * 3, resource_x=[1.0, 2.0],
                          resource_y=[1.0, 2.0], resource_stage=[0, 3])
     assert snapshot_problem(good, 3) is None
     fuzzed = WorldSnapshot(step=5, robot_x=[0.0] * 3, robot_task=[0])

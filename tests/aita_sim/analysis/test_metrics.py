@@ -35,7 +35,8 @@ def synthetic_bag(path: Path) -> Path:
             bag.write(graph.status_topic(robot), 1, serialize_message(status))
         snap = WorldSnapshot(step=2)
         snap.robot_distance = np.array([1.5, 2.5], np.float32)
-        snap.robot_switches = np.array([1, 3], np.uint32)
+        snap.robot_activity_changes = np.array([1, 3], np.uint32)
+        snap.robot_task_changes = np.array([0, 1], np.uint32)
         bag.write(graph.SNAPSHOT, 2, serialize_message(snap))
     return path
 
@@ -46,7 +47,12 @@ def test_metrics_of_a_synthetic_bag(tmp_path: Path) -> None:
     # squared error per step: 100; 64 + 0 + 0 = 64; 36 + 1 + 0 = 37
     assert summary["mean_squared_error"] == pytest.approx((100 + 64 + 37) / 3)
     assert summary["completion_step"] == 2 and summary["processed"] == 2 and summary["steps"] == 2
-    assert summary["total_distance_m"] == pytest.approx(4.0) and summary["task_switches_mean"] == 2.0
+    assert summary["total_distance_m"] == pytest.approx(4.0) and summary["activity_changes_mean"] == 2.0
+    assert summary["task_switches_mean"] == 0.5
+    # Every 10th step: only step 0 here.
+    assert summary["mean_squared_error_10"] == pytest.approx(100.0)
+    robots = list(csv.DictReader((tmp_path / "m" / "robots.csv").open()))
+    assert [(r["task_switches"], r["activity_changes"]) for r in robots] == [("0", "1"), ("1", "3")]
     # beliefs at step 1 against the truth [9, 1, 0]: robot 0 exact, robot 1 off by 2
     assert summary["perception_error_mean"] == pytest.approx(1.0)
     assert summary["messages"] == {"sent": 6, "lost": 3, "out_of_range": 0, "dropped_capacity": 0, "delivered": 3}
@@ -81,3 +87,13 @@ def test_broken_bags_give_a_clear_error(tmp_path: Path, content) -> None:
         (folder / "bag.mcap").write_bytes(content)
     with pytest.raises(BagError, match="bag"):
         summary_from_bag(folder, None)
+
+
+def test_a_bag_of_format_3_keeps_its_activity_changes_and_has_no_task_switches() -> None:
+    from types import SimpleNamespace
+
+    from aita_sim.analysis.summary import robot_counts
+
+    old = SimpleNamespace(robot_switches=[2, 4])  # format 3 counted activity changes as robot_switches
+    assert list(robot_counts(old, "robot_activity_changes", "robot_switches")) == [2.0, 4.0]  # type: ignore[arg-type]
+    assert robot_counts(old, "robot_task_changes") is None

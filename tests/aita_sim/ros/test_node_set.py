@@ -234,7 +234,8 @@ class Forger:
         self.pubs[g.SNAPSHOT].publish(m.WorldSnapshot(step=k, robot_x=[0.0] * n, robot_y=[0.0] * n,
                                                       robot_theta=[0.0] * n, robot_task=[2] * n, robot_state=[4] * n,
                                                       robot_carrying=[False] * n, robot_active=[True] * n,
-                                                      robot_distance=[0.0] * n, robot_switches=[0] * n))
+                                                      robot_distance=[0.0] * n, robot_activity_changes=[0] * n,
+                                                      robot_task_changes=[0] * n))
         self.pubs[g.DEMAND_SUPPLY].publish(m.DemandSupply(step=k, processed=999))
         self.pubs[g.NEST_VIEW].publish(m.DemandSupply(step=k - k % 10, processed=999))
         self.pubs[g.RADIO_STATS].publish(m.RadioStats(step=k, sent=1000, delivered=1000))
@@ -480,7 +481,8 @@ def test_a_bag_cut_by_sigkill_is_recovered(tmp_path: Path, experiment) -> None:
         for step in range(120):  # ~20 kB each: several 1 MiB chunks
             snap = WorldSnapshot(step=step, robot_x=[0.0, 1.0], robot_y=[0.0, 1.0], robot_theta=[0.0, 0.0],
                                  robot_task=[0, -1], robot_state=[4, 0], robot_carrying=[False, False],
-                                 robot_active=[True, True], robot_distance=[0.0, 0.0], robot_switches=[0, 0])
+                                 robot_active=[True, True], robot_distance=[0.0, 0.0], robot_activity_changes=[0, 0],
+                                 robot_task_changes=[0, 0])
             snap.resource_x = np.random.default_rng(step).uniform(size=2500).astype(np.float32)
             snap.resource_y = snap.resource_x
             snap.resource_stage = np.zeros(2500, np.uint8)

@@ -123,12 +123,20 @@ def test_carriers_keep_their_task_until_they_drop(experiment) -> None:
     assert (world.state.activity[carriers & (world.state.carrying >= 0)] == 0).all()
 
 
-def test_distance_and_switches_are_counted(experiment) -> None:
+def test_distance_activity_changes_and_task_switches_are_counted(experiment) -> None:
     world = make_world(experiment, robots=10)
+    idle_carriers = world.state.carrying >= 0
     drive(world, 100, 0)
     drive(world, 100, NO_TASK)
     assert (world.state.distance > 0).all()
-    assert (world.state.switches >= 1).all()
+    assert (world.state.activity_changes >= 1).all()
+    # Resting keeps the label: foraging, idle, foraging again is no task switch ...
+    drive(world, 100, 0)
+    assert (world.state.task_changes == 0).all() and not idle_carriers.any()
+    # ... while a new task is one (once it has dropped what it carried).
+    drive(world, 400, 2)
+    assert (world.state.task_changes[world.state.activity == 2] == 1).all()
+    assert (world.state.label == world.state.activity).all()
 
 
 def test_nest_processors_leave_after_dropping_and_come_back(experiment) -> None:

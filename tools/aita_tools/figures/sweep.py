@@ -167,11 +167,13 @@ def squared_error(runs: list[dict[str, Any]], out: Path, dt: float) -> Path:
 
 
 def switch_histograms(runs: list[dict[str, Any]], out: Path) -> Path:
-    """Task switches per robot, all seeds pooled, per allocator."""
+    """Task switches per robot (the thesis' count: changes of task label), all seeds pooled, per
+    allocator."""
     base = [r for r in runs if r["setting"] == runs[0]["setting"]]
     fig, axis = plt.subplots(figsize=(8, 4))
     for allocator, members in sorted(_groups(base, "allocator").items()):
         values = np.concatenate([m["robots_csv"].get("task_switches", np.zeros(0)) for m in members])
+        values = values[~np.isnan(values)]  # bags of an older format did not count them
         axis.hist(values, bins=30, histtype="step", lw=1.5, color=colour(allocator), label=allocator)
     axis.set_xlabel("task switches per robot")
     axis.set_ylabel("robots")
