@@ -60,6 +60,32 @@ robot:
   # that point instead of anywhere. 0: no memory (the thesis' robots).
   forage_memory_steps: 0
   forage_memory_radius: 1.0
+  # Where robots start: forage (anywhere in the foraging area) or home (the dump area, as in the
+  # thesis' program).
+  start: forage
+  # How a forager searches: waypoints (straight to random points of the foraging area) or
+  # random_walk (the thesis' random wheel speeds: random_walk_speed m/s, turning up to
+  # random_walk_turn radians per step; 0.1 m/s is its ~0.01 m per step; the turn is this
+  # platform's choice, the thesis gives no number).
+  search: waypoints
+  random_walk_speed: 0.1
+  random_walk_turn: 0.5
+  # A forager that dropped a raw resource drives back to where it picked it up, then searches
+  # (the thesis' program).
+  return_to_pickup: false
+  # Where a carrier drops: random (a random point of the next area, reached) or marker (anywhere
+  # in the next area, steering to its centre, the thesis' fixed marker points).
+  drop_point: random
+
+# How long each stage of a resource's way waits, per task [foraging, nest processing, cleaning].
+stages:
+  # Steps a carrier waits at its drop point before the resource counts as dropped, each task a
+  # range [low, high] drawn uniformly ([0, 0]: at once). The thesis' program: [[50, 150],
+  # [50, 100], [50, 50]].
+  drop_wait: [[0, 0], [0, 0], [0, 0]]
+  # Steps a robot holds a resource where it picked it up before carrying it off (the thesis'
+  # nest processors: 200).
+  pick_hold: [0, 0, 0]
 
 radio:
   # Probability that a transmission is lost (experiments: 0.3).

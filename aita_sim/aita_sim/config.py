@@ -21,7 +21,7 @@ from aita_allocators.core.typed_config import ConfigError, build, require
 from aita_allocators.run_config import RecordParams, RosParams, RunParams, run_config_from_mapping, section
 from aita_sim.radio import RadioParams
 from aita_sim.world.arena import ArenaParams
-from aita_sim.world.params import FaultParams, RobotParams, WorkforceParams, WorldParams
+from aita_sim.world.params import FaultParams, RobotParams, StageParams, WorkforceParams, WorldParams
 
 
 @dataclass(frozen=True)
@@ -39,8 +39,8 @@ class Experiment:
     raw: Mapping[str, Any]
 
 
-_SECTIONS = ("run", "demand", "arena", "robot", "radio", "workforce", "faults", "record", "ros", "aita", "allocators",
-             "sweep")
+_SECTIONS = ("run", "demand", "arena", "robot", "stages", "radio", "workforce", "faults", "record", "ros", "aita",
+             "allocators", "sweep")
 
 
 def experiment_from_mapping(data: Mapping[str, Any]) -> Experiment:
@@ -55,7 +55,8 @@ def experiment_from_mapping(data: Mapping[str, Any]) -> Experiment:
     world = WorldParams(arena=build(ArenaParams, data["arena"], "arena"),
                         robot=build(RobotParams, data["robot"], "robot"),
                         workforce=build(WorkforceParams, data["workforce"], "workforce"),
-                        faults=build(FaultParams, data["faults"], "faults"), dt=run.dt)
+                        faults=build(FaultParams, data["faults"], "faults"),
+                        stages=build(StageParams, section(data, "stages"), "stages"), dt=run.dt)
     for robot in world.faults.fail_robots:
         require(0 <= robot < run.robots, "faults.fail_robots", f"robot {robot} is not in the roster of {run.robots}")
     return Experiment(run=run, demand=shared.demand, world=world,

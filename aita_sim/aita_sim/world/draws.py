@@ -13,6 +13,10 @@ RETURN_POINT = 3
 DROP_POINT = 4
 # A new drop point for a carrier whose drop point is unreachable for long.
 REDRAW_DROP_POINT = 5
+# How long a carrier waits at its drop point (stages.drop_wait).
+DROP_WAIT = 6
+# A random-walking forager's turn (robot.search: random_walk).
+RANDOM_WALK = 7
 # Robot placement at the start, plus the attempt number (rejection sampling).
 ROBOT_PLACEMENT = 100
 # Resource placement at the start, plus the attempt number.

@@ -48,6 +48,9 @@ class WorldState:
     leaving: np.ndarray  # bool [N]: removed as soon as it has dropped its load
     forage_point: np.ndarray  # [N, 2] where the robot last picked up a raw resource
     forage_step: np.ndarray  # int64 [N] when (-1: never)
+    dwell_kind: np.ndarray  # int8 [N]: resources.MOVING, HOLDING (what it picked) or WAITING (to drop)
+    dwell_until: np.ndarray  # int64 [N]: the step the hold or the wait ends
+    returning: np.ndarray  # bool [N]: driving back to its last pick-up point (robot.return_to_pickup)
     res_pos: np.ndarray  # [M, 2]
     res_stage: np.ndarray  # uint8 [M]
     res_carrier: np.ndarray  # int64 [M]: robot carrying it, or -1
@@ -61,6 +64,8 @@ class World:
         self.robots = robots
         self.rng = rng
         self.arena = Arena.from_params(params.arena)
+        self._drop_wait = np.asarray(params.stages.drop_wait, np.int64).reshape(N_TASKS, 2)
+        self._pick_hold = np.asarray(params.stages.pick_hold, np.int64)
         self.state = self._initial_state()
 
     def _uniform(self, ids: np.ndarray, step: int, count: int, salt: int) -> np.ndarray:
@@ -78,19 +83,39 @@ class World:
             distance=np.zeros(n), activity_changes=np.zeros(n, np.int64), label=np.full(n, NO_TASK, np.int8),
             task_changes=np.zeros(n, np.int64), active=np.ones(n, bool),
             failed=np.zeros(n, bool), leaving=np.zeros(n, bool), forage_point=np.zeros((n, 2)),
-            forage_step=np.full(n, -1, np.int64),
+            forage_step=np.full(n, -1, np.int64), dwell_kind=np.zeros(n, np.int8),
+            dwell_until=np.zeros(n, np.int64), returning=np.zeros(n, bool),
             res_pos=self._place_resources(m), res_stage=np.full(m, RAW, np.uint8),
             res_carrier=np.full(m, -1, np.int64))
 
+    def _start_square(self, count: int) -> np.ndarray | None:
+        """robot.start: home: [x0, y0, x1, y1] of the dump area, grown about its centre (within
+        the arena) until the swarm covers at most a third of it; None: anywhere."""
+        if self.params.robot.start != "home":
+            return None
+        r, a = self.params.robot.radius, self.arena
+        x0, y0, x1, y1 = a.areas[DUMP]
+        cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+        half = max((x1 - x0) / 2, np.sqrt(count * np.pi * (1.1 * r) ** 2 * 3) / 2 + 2 * r)
+        hx, hy = min(half, a.half_width), min(half, a.half_height)
+        cx = float(np.clip(cx, -a.half_width + hx, a.half_width - hx))
+        cy = float(np.clip(cy, -a.half_height + hy, a.half_height - hy))
+        return np.array([cx - hx, cy - hy, cx + hx, cy + hy])
+
     def _place_robots(self, ids: np.ndarray) -> np.ndarray:
-        """Non-overlapping random start positions anywhere in the box (keyed draws, with
-        redraws for the robots that would overlap)."""
+        """Non-overlapping random start positions anywhere in the box, or at home (keyed draws,
+        with redraws for the robots that would overlap)."""
         r = self.params.robot.radius
         pos = np.zeros((ids.size, 2))
         todo = ids.copy()
+        square = self._start_square(ids.size)
         for attempt in range(1000):
             u = self._uniform(todo, 0, 2, salt=draws.ROBOT_PLACEMENT + attempt)
-            pos[todo] = self.arena.point_in(np.full(todo.size, FORAGE), u, margin=2 * r)
+            if square is None:
+                pos[todo] = self.arena.point_in(np.full(todo.size, FORAGE), u, margin=2 * r)
+            else:
+                x0, y0, x1, y1 = square + np.array([2 * r, 2 * r, -2 * r, -2 * r])
+                pos[todo] = np.stack([x0 + u[:, 0] * (x1 - x0), y0 + u[:, 1] * (y1 - y0)], axis=1)
             i, j, _ = close_pairs(pos, 2.2 * r)
             clash = np.unique(np.maximum(i, j))
             if clash.size == 0:
@@ -157,26 +182,33 @@ class World:
         s.label = np.where(relabelled, activity, s.label).astype(np.int8)
 
         box, key = Box(a.half_width, a.half_height, a.areas), self.rng.seed_key
+        marker = p.drop_point == "marker"
         goals = GoalParams(p.radius, p.waypoint_reached, p.waypoint_timeout, p.forage_memory_steps,
-                           p.forage_memory_radius)
+                           p.forage_memory_radius, p.max_speed, p.search == "random_walk", p.random_walk_speed,
+                           p.random_walk_turn, marker)
         stop = np.empty(self.robots, bool)
-        carried_stage = s.res_stage[np.maximum(s.carrying, 0)].astype(np.int64)
+        speed = np.empty(self.robots)
+        resources.release(k, s.dwell_kind, s.dwell_until, s.waypoint_step)
+        carried_stage = (s.res_stage[np.maximum(s.carrying, 0)] if s.res_stage.size else np.zeros(self.robots)
+                         ).astype(np.int64)
         navigation.choose_goals(k, key, goals, box, live, s.carrying, np.asarray(go_home, bool), changed, s.activity,
-                                s.pos, s.waypoint, s.waypoint_step, carried_stage, s.forage_point, s.forage_step, stop)
+                                s.pos, s.heading, s.waypoint, s.waypoint_step, carried_stage, s.forage_point,
+                                s.forage_step, s.dwell_kind, s.returning, stop, speed)
         old = s.pos.copy()
         if p.avoidance:
             push = navigation.repulsion(s.pos, s.active, live, p.radius, p.sensor_range, box)
         else:
             push = np.zeros_like(s.pos)
         navigation.drive(s.waypoint, stop, push, s.pos, s.heading, p.avoid_gain if p.avoidance else 0.0,
-                         p.turn_gain, p.max_speed, p.wheel_base, self.params.dt)
+                         p.turn_gain, speed, p.wheel_base, self.params.dt)
         navigation.contacts(s.pos, s.active, p.radius, p.contact_passes, box)
         navigation.travelled(old, s.pos, live, s.distance)
-        resources.drop(live, s.carrying, s.pos, s.waypoint, s.work, s.res_pos, s.res_stage, s.res_carrier,
-                       p.waypoint_reached, a.areas)
+        resources.drop(k, key, live, s.carrying, s.pos, s.waypoint, s.work, s.res_pos, s.res_stage, s.res_carrier,
+                       p.waypoint_reached, a.areas, marker, self._drop_wait, s.dwell_kind, s.dwell_until,
+                       p.return_to_pickup, s.forage_step, s.returning)
         resources.pick(k, key, box, p.pickup_radius, p.radius, live, s.carrying, s.activity, s.leaving, s.pos,
                        s.waypoint, s.waypoint_step, s.res_pos, s.res_stage, s.res_carrier, s.forage_point,
-                       s.forage_step)
+                       s.forage_step, marker, self._pick_hold, s.dwell_kind, s.dwell_until)
         resources.carry(s.pos, s.res_pos, s.carrying)
         s.step = k + 1
 

@@ -15,7 +15,10 @@ from aita_sim.world.geometry import Box, area_at, clamp, point_in
 from aita_sim.world.resources import DROP_AREA, SEARCH_AREA
 
 WORLD_STREAM = int(Stream.WORLD)
-WAYPOINT, REDRAW_DROP_POINT = draws.WAYPOINT, draws.REDRAW_DROP_POINT
+WAYPOINT, REDRAW_DROP_POINT, RANDOM_WALK = draws.WAYPOINT, draws.REDRAW_DROP_POINT, draws.RANDOM_WALK
+FORAGING = 0  # the task index of foraging
+# How far ahead a random walker's goal sits (it only sets the direction).
+WALK_LOOKAHEAD_M = 0.5
 
 
 class GoalParams(NamedTuple):
@@ -26,29 +29,63 @@ class GoalParams(NamedTuple):
     timeout: int  # steps after which an unreached goal is drawn again
     memory_steps: int  # steps a forager returns to its last find (0: never)
     memory_radius: float  # half side of the square around the last find
+    max_speed: float  # m/s
+    random_walk: bool  # foragers search by a random walk (robot.search)
+    walk_speed: float  # m/s
+    walk_turn: float  # largest heading change per step (radians)
+    marker: bool  # carriers steer to the drop area's centre (robot.drop_point: marker)
 
 
 @nb.njit(cache=True)
 def choose_goals(k: int, seed_key: np.uint64, goals: GoalParams, box: Box, live: np.ndarray, carrying: np.ndarray,
-                 go_home: np.ndarray, changed: np.ndarray, activity: np.ndarray, pos: np.ndarray,
+                 go_home: np.ndarray, changed: np.ndarray, activity: np.ndarray, pos: np.ndarray, heading: np.ndarray,
                  waypoint: np.ndarray, waypoint_step: np.ndarray, carried_stage: np.ndarray,
-                 forage_point: np.ndarray, forage_step: np.ndarray, stop: np.ndarray) -> None:
+                 forage_point: np.ndarray, forage_step: np.ndarray, dwell_kind: np.ndarray, returning: np.ndarray,
+                 stop: np.ndarray, speed: np.ndarray) -> None:
     """Waypoints: a searcher draws a new one in its task's area when it reached the old one,
     waited too long, changed activity or the old one lies in the wrong area; a carrier whose
-    drop point is unreachable for long gets a new one. Fills ``stop`` (idle at home, or not live)."""
+    drop point is unreachable for long gets a new one; a random-walking forager turns a little
+    (after driving back to its last pick-up point, when it returns there). Fills ``stop`` (idle
+    at home, holding or waiting with a resource, or not live) and ``speed`` (m/s)."""
     radius, reached_m, timeout = goals.radius, goals.reached_m, goals.timeout
     memory_steps, memory_radius = goals.memory_steps, goals.memory_radius
     half_w, half_h, areas = box.half_w, box.half_h, box.areas
+    lo = 2 * radius
     for i in range(pos.shape[0]):
+        speed[i] = goals.max_speed
+        if dwell_kind[i] != 0:
+            stop[i] = True  # holding a resource where it was picked, or waiting to drop it
+            continue
         carries = carrying[i] >= 0
         stale = k - waypoint_step[i] >= timeout
         if live[i] and carries and stale:
-            x, y = point_in(DROP_AREA[carried_stage[i]], uniform_at(seed_key, WORLD_STREAM, i, k, 0, REDRAW_DROP_POINT),
-                            uniform_at(seed_key, WORLD_STREAM, i, k, 1, REDRAW_DROP_POINT), 2 * radius, box)
+            u0, u1 = 0.5, 0.5
+            if not goals.marker:
+                u0 = uniform_at(seed_key, WORLD_STREAM, i, k, 0, REDRAW_DROP_POINT)
+                u1 = uniform_at(seed_key, WORLD_STREAM, i, k, 1, REDRAW_DROP_POINT)
+            x, y = point_in(DROP_AREA[carried_stage[i]], u0, u1, 2 * radius, box)
             waypoint[i, 0], waypoint[i, 1], waypoint_step[i] = x, y, k
         region = SEARCH_AREA[activity[i]] if activity[i] >= 0 else DUMP
         if go_home[i] and not carries:
             region = DUMP
+        if changed[i] or activity[i] != FORAGING or carries:
+            returning[i] = False
+        if goals.random_walk and live[i] and not carries and activity[i] == FORAGING and region == FORAGE:
+            if returning[i]:
+                dx, dy = forage_point[i, 0] - pos[i, 0], forage_point[i, 1] - pos[i, 1]
+                if np.sqrt(dx * dx + dy * dy) < reached_m:
+                    returning[i] = False
+                else:
+                    waypoint[i, 0], waypoint[i, 1], waypoint_step[i] = forage_point[i, 0], forage_point[i, 1], k
+            if not returning[i]:
+                turn = (2 * uniform_at(seed_key, WORLD_STREAM, i, k, 0, RANDOM_WALK) - 1) * goals.walk_turn
+                direction = heading[i] + turn
+                x = min(max(pos[i, 0] + WALK_LOOKAHEAD_M * np.cos(direction), -half_w + lo), half_w - lo)
+                y = min(max(pos[i, 1] + WALK_LOOKAHEAD_M * np.sin(direction), -half_h + lo), half_h - lo)
+                waypoint[i, 0], waypoint[i, 1], waypoint_step[i] = x, y, k
+                speed[i] = goals.walk_speed
+            stop[i] = False
+            continue
         dx, dy = waypoint[i, 0] - pos[i, 0], waypoint[i, 1] - pos[i, 1]
         reached = np.sqrt(dx * dx + dy * dy) < reached_m
         wrong = region != FORAGE and area_at(waypoint[i, 0], waypoint[i, 1], areas) != region
@@ -97,11 +134,12 @@ def repulsion(pos: np.ndarray, active: np.ndarray, live: np.ndarray, radius: flo
 
 @nb.njit(cache=True)
 def drive(goal: np.ndarray, stop: np.ndarray, push: np.ndarray, pos: np.ndarray, heading: np.ndarray,
-          avoid_gain: float, turn_gain: float, max_speed: float, wheel_base: float, dt: float) -> None:
+          avoid_gain: float, turn_gain: float, speed: np.ndarray, wheel_base: float, dt: float) -> None:
     """Steer each differential-drive Thymio toward its goal (plus the avoidance push), wheel
-    speeds limited to the top speed, and integrate one ``dt``."""
-    omega_max = 2 * max_speed / wheel_base
+    speeds limited to the robot's top speed of this step, and integrate one ``dt``."""
     for i in range(pos.shape[0]):
+        max_speed = speed[i]
+        omega_max = 2 * max_speed / wheel_base
         tx, ty = goal[i, 0] - pos[i, 0], goal[i, 1] - pos[i, 1]
         norm = np.sqrt(tx * tx + ty * ty)
         if norm > 1e-9:

@@ -3,6 +3,7 @@ and ``faults`` sections (every default lives in configs/default.yaml)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import TASK_NAMES
@@ -34,6 +35,20 @@ class RobotParams:
     # memory of its last foraging point. 0: no memory.
     forage_memory_steps: int
     forage_memory_radius: float
+    # Where robots start: anywhere in the foraging area, or at home (the dump area; the thesis).
+    start: Literal["forage", "home"]
+    # How a forager searches: drive straight to random waypoints, or a random walk at
+    # random_walk_speed turning up to random_walk_turn radians a step (the thesis' random wheel
+    # speeds, about 0.01 m per step).
+    search: Literal["waypoints", "random_walk"]
+    random_walk_speed: float
+    random_walk_turn: float
+    # After dropping a raw resource, a forager drives back to where it picked it up before it
+    # searches again (the thesis).
+    return_to_pickup: bool
+    # Where a carrier drops: at a random point of the area it reaches, or anywhere in the area on
+    # its way to the area's marker point (its centre; the thesis' robots steer to fixed markers).
+    drop_point: Literal["random", "marker"]
 
     def validate(self, prefix: str) -> None:
         for name in ("radius", "wheel_base", "max_speed", "sensor_range", "pickup_radius", "waypoint_reached"):
@@ -42,6 +57,26 @@ class RobotParams:
         require(self.contact_passes >= 1, sub(prefix, "contact_passes"), "must be >= 1")
         require(self.forage_memory_steps >= 0, sub(prefix, "forage_memory_steps"), "must be >= 0 (0: off)")
         require(self.forage_memory_radius > 0, sub(prefix, "forage_memory_radius"), "must be > 0")
+        require(0 < self.random_walk_speed <= self.max_speed, sub(prefix, "random_walk_speed"),
+                "must be > 0 and at most max_speed")
+        require(0 <= self.random_walk_turn <= 3.1416, sub(prefix, "random_walk_turn"), "must be in [0, pi] radians")
+
+
+@dataclass(frozen=True)
+class StageParams:
+    """How long each stage of a resource's way waits, per task (foraging, nest processing,
+    cleaning): the thesis' program holds and waits where the default model moves on at once."""
+
+    # Steps a carrier waits at its drop point before the resource counts as dropped, each task a
+    # range [low, high] drawn uniformly per drop ([0, 0]: at once).
+    drop_wait: tuple[tuple[int, int], tuple[int, int], tuple[int, int]]
+    # Steps a robot holds a resource where it picked it up before it carries it off.
+    pick_hold: tuple[int, int, int]
+
+    def validate(self, prefix: str) -> None:
+        for task, (low, high) in zip(TASK_NAMES, self.drop_wait):
+            require(0 <= low <= high, sub(prefix, "drop_wait"), f"{task}: need 0 <= low <= high, got [{low}, {high}]")
+        require(all(h >= 0 for h in self.pick_hold), sub(prefix, "pick_hold"), "must be >= 0 steps")
 
 
 @dataclass(frozen=True)
@@ -100,4 +135,5 @@ class WorldParams:
     robot: RobotParams
     workforce: WorkforceParams
     faults: FaultParams
+    stages: StageParams
     dt: float

@@ -1,5 +1,7 @@
 """Resources, compiled: picking the nearest free resource of a task's stage, carrying it,
-and dropping it in the next area, which moves it one stage on and counts the work."""
+and dropping it in the next area, which moves it one stage on and counts the work. With
+``stages`` set (the thesis' program), a robot holds what it picked for a while before it
+carries it off, and waits at its drop point before the drop counts."""
 from __future__ import annotations
 
 import numba as nb
@@ -18,36 +20,69 @@ RAW, DUMPED, IN_TRANSIT, PROCESSED = 0, 1, 2, 3
 SEARCH_AREA = np.array([FORAGE, DUMP, TRANSIT], np.int64)
 DROP_AREA = np.array([DUMP, TRANSIT, WASTE], np.int64)
 WORLD_STREAM = int(Stream.WORLD)
-DROP_POINT = draws.DROP_POINT
+DROP_POINT, DROP_WAIT = draws.DROP_POINT, draws.DROP_WAIT
+# What a robot with a resource is doing besides carrying it (WorldState.dwell_kind).
+MOVING, HOLDING, WAITING = 0, 1, 2
 
 
 @nb.njit(cache=True)
-def drop(live: np.ndarray, carrying: np.ndarray, pos: np.ndarray, waypoint: np.ndarray, work: np.ndarray,
-         res_pos: np.ndarray, res_stage: np.ndarray, res_carrier: np.ndarray, reached_m: float,
-         areas: np.ndarray) -> None:
-    """A carrier at its drop point, inside the right area, puts its resource down: the
-    resource moves one stage on and the robot's work counter of that stage's task grows."""
+def release(k: int, dwell_kind: np.ndarray, dwell_until: np.ndarray, waypoint_step: np.ndarray) -> None:
+    """Robots whose hold of a picked resource is over carry it off from this step on."""
+    for i in range(dwell_kind.shape[0]):
+        if dwell_kind[i] == HOLDING and k >= dwell_until[i]:
+            dwell_kind[i] = MOVING
+            waypoint_step[i] = k  # the drop point's timeout counts from here
+
+
+@nb.njit(cache=True)
+def drop(k: int, seed_key: np.uint64, live: np.ndarray, carrying: np.ndarray, pos: np.ndarray, waypoint: np.ndarray,
+         work: np.ndarray, res_pos: np.ndarray, res_stage: np.ndarray, res_carrier: np.ndarray, reached_m: float,
+         areas: np.ndarray, marker: bool, drop_wait: np.ndarray, dwell_kind: np.ndarray, dwell_until: np.ndarray,
+         return_to_pickup: bool, forage_step: np.ndarray, returning: np.ndarray) -> None:
+    """A carrier at its drop point (with marker drop points: anywhere in the area), inside the
+    right area, puts its resource down: the resource moves one stage on and the robot's work
+    counter of that stage's task grows. With a drop wait [low, high] for the stage, it first
+    stands there a uniform number of steps in that range, and the drop counts when they are over."""
     for i in range(pos.shape[0]):
         res = carrying[i]
-        if not live[i] or res < 0:
+        if not live[i] or res < 0 or dwell_kind[i] == HOLDING:
             continue
         stage = res_stage[res]
-        dx, dy = waypoint[i, 0] - pos[i, 0], waypoint[i, 1] - pos[i, 1]
-        if np.sqrt(dx * dx + dy * dy) < reached_m and area_at(pos[i, 0], pos[i, 1], areas) == DROP_AREA[stage]:
-            res_stage[res] = stage + 1
-            res_pos[res, 0], res_pos[res, 1] = pos[i, 0], pos[i, 1]
-            res_carrier[res] = -1
-            carrying[i] = -1
-            work[i, stage] += 1
+        if dwell_kind[i] == WAITING:
+            if k < dwell_until[i]:
+                continue
+        else:
+            dx, dy = waypoint[i, 0] - pos[i, 0], waypoint[i, 1] - pos[i, 1]
+            there = marker or np.sqrt(dx * dx + dy * dy) < reached_m
+            if not (there and area_at(pos[i, 0], pos[i, 1], areas) == DROP_AREA[stage]):
+                continue
+            low, high = drop_wait[stage, 0], drop_wait[stage, 1]
+            if high > 0:
+                u = uniform_at(seed_key, WORLD_STREAM, i, k, 0, DROP_WAIT)
+                wait = min(low + int(u * (high - low + 1)), high)
+                if wait > 0:
+                    dwell_kind[i], dwell_until[i] = WAITING, k + wait
+                    continue
+        dwell_kind[i] = MOVING
+        res_stage[res] = stage + 1
+        res_pos[res, 0], res_pos[res, 1] = pos[i, 0], pos[i, 1]
+        res_carrier[res] = -1
+        carrying[i] = -1
+        work[i, stage] += 1
+        if return_to_pickup and stage == RAW and forage_step[i] >= 0:
+            returning[i] = True
 
 
 @nb.njit(cache=True)
 def pick(k: int, seed_key: np.uint64, box: Box, pickup_radius: float, radius: float, live: np.ndarray,
          carrying: np.ndarray, activity: np.ndarray, leaving: np.ndarray, pos: np.ndarray, waypoint: np.ndarray,
          waypoint_step: np.ndarray, res_pos: np.ndarray, res_stage: np.ndarray, res_carrier: np.ndarray,
-         forage_point: np.ndarray, forage_step: np.ndarray) -> None:
+         forage_point: np.ndarray, forage_step: np.ndarray, marker: bool, pick_hold: np.ndarray,
+         dwell_kind: np.ndarray, dwell_until: np.ndarray) -> None:
     """A searching robot picks the nearest free resource of its task's stage within reach
-    (lower robot ids first when two want the same one) and draws a drop point for it."""
+    (lower robot ids first when two want the same one), draws a drop point for it (with marker
+    drop points: the next area's centre), and holds it where it stands for the stage's
+    ``pick_hold`` steps before it carries it off."""
     free = np.flatnonzero((res_carrier < 0) & (res_stage < PROCESSED))
     if free.shape[0] == 0:
         return
@@ -77,9 +112,15 @@ def pick(k: int, seed_key: np.uint64, box: Box, pickup_radius: float, radius: fl
             res_carrier[best] = i
             if res_stage[best] == RAW:
                 forage_point[i, 0], forage_point[i, 1], forage_step[i] = res_pos[best, 0], res_pos[best, 1], k
-            x, y = point_in(DROP_AREA[res_stage[best]], uniform_at(seed_key, WORLD_STREAM, i, k, 0, DROP_POINT),
-                            uniform_at(seed_key, WORLD_STREAM, i, k, 1, DROP_POINT), 2 * radius, box)
+            u0, u1 = 0.5, 0.5
+            if not marker:
+                u0 = uniform_at(seed_key, WORLD_STREAM, i, k, 0, DROP_POINT)
+                u1 = uniform_at(seed_key, WORLD_STREAM, i, k, 1, DROP_POINT)
+            x, y = point_in(DROP_AREA[res_stage[best]], u0, u1, 2 * radius, box)
             waypoint[i, 0], waypoint[i, 1], waypoint_step[i] = x, y, k
+            hold = pick_hold[res_stage[best]]
+            if hold > 0:
+                dwell_kind[i], dwell_until[i] = HOLDING, k + hold
 
 
 @nb.njit(cache=True)
