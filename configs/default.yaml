@@ -151,7 +151,8 @@ ros:
 # AITA, shared by CAITA (the nest runs it), DAITA and the abstract model.
 aita:
   # corrected: rho = min(rho + 1, 3) on lack (default); paper_literal: the printed max(rho + 1, 3),
-  # which leaves a robot whose coin failed stuck above 3 (the thesis' stuck robot).
+  # which leaves a robot whose coin failed stuck above 3 (the thesis' stuck robot); uncapped:
+  # rho + 1 without a cap, a candidate at rho >= 3 (the thesis' program).
   potential_rule: corrected
   # A task is a candidate when its potential reaches this (two-bit potentials: 3).
   potential_max: 3
@@ -169,56 +170,100 @@ aita:
     # Steepness of the sigmoid feedback.
     lam: 0.5
 
-# Per-allocator settings; the run's allocator is chosen by name.
+# Per-allocator settings; the run's allocator is chosen by name. Each may set gone_after, the
+# steps without news after which a robot no longer counts as supply (null: run.gone_after).
 allocators:
   caita:
+    gone_after: null
     # A robot not heard from the nest for this many steps walks home to report (thesis: 600).
     report_period: 600
-    # Minimum steps between two reports of a robot staying in the dump area.
+    # Minimum steps between two reports of a robot staying in the dump area (thesis: 1).
     report_interval: 5
+    # The walk-home timer counts from the last reply (contact) or the last report sent (attempt,
+    # the thesis' program).
+    timer_from: contact
   daita:
+    gone_after: null
     # Steps between two AITA rounds of a robot (gossip needs a few steps to spread news).
     round_period: 10
+    # What a packet carries: table (the sender's memory of the whole swarm) or own_status (only
+    # the sender's own task, state and work: the thesis' program).
+    gossip: table
+    # own_status: a receiver takes a given sender at most once per window of accept_window ..
+    # accept_window + N steps (the thesis: 40 .. N + 40).
+    accept_window: 40
+    # Carriers run their AITA rounds too (the thesis' program).
+    rounds_while_carrying: false
   daita_sigmoid:
+    gone_after: null
     # DAITA with sigmoid feedback: P(LACK) = 1 / (1 + exp(-lam q)) of the believed deficit q.
     round_period: 10
+    gossip: table
+    accept_window: 40
+    rounds_while_carrying: false
     aita: {feedback: {kind: sigmoid, lam: 1.0}}
   daita_confirmed:
+    gone_after: null
     # DAITA that joins, climbs, steps down or leaves only on two agreeing feedback samples.
     round_period: 10
+    gossip: table
+    accept_window: 40
+    rounds_while_carrying: false
     aita: {feedback: {kind: sigmoid, lam: 1.0}}
   daita_plus:
+    gone_after: null
     # DAITA with the thesis' future-work ideas. reassign_every: every N steps all free robots
     # rest and are reassigned from scratch (null: never); idle_random: a resting robot that
     # believes every task satisfied takes a random task instead of idling.
     round_period: 10
+    gossip: table
+    accept_window: 40
+    rounds_while_carrying: false
     reassign_every: 3000
     idle_random: true
   cbaa:
+    gone_after: null
     # Consensus-based auction on units of demand: bids are delivered units on the task (plus
     # stickiness for the held one); a round every round_period steps.
     round_period: 10
     stickiness: 2.0
   nest_auction:
+    gone_after: null
     # MURDOCH-style nest auction: CAITA's reporting, contracts renewed by reports.
     report_period: 600
     report_interval: 5
+    timer_from: contact
     # Steps a contract lasts unless renewed (longer than report_period).
     contract_steps: 900
   rnd:
+    gone_after: null
     # A free robot draws a new uniformly random task every this many steps (thesis: 600).
     period: 600
   gta:
+    gone_after: null
     # herd: every free robot to argmax(demand), as the thesis did; sequential: one by one to argmax(d - w).
     variant: herd
+    # herd only: take the most demanded task even when no demand is believed left (the thesis).
+    never_idle: false
   psi:
+    gone_after: null
     # Which constants: author (Zahadat & Schmickl 2016) or thesis.
     preset: thesis
     author: {delta: 1.0, phi: 0.3, x_min: 0.0, x_max: 1024.0}
     thesis: {delta: 25.0, phi: 7.5, x_min: 0.0, x_max: 512.0}
     # Demands are mapped to 1..demand_levels: ceil(d / max(d) * levels), 1 if d <= 1.
     demand_levels: 20
+    # uniform: ages spread over the range at the start; forager: every robot at start_x between
+    # start_low and start_high (the thesis' program: 2 between 1 and 511, all foragers).
+    start: uniform
+    start_x: 2.0
+    start_low: 1.0
+    start_high: 511.0
+    # The age moves on while a robot carries (the thesis' program; the new task is taken after
+    # the drop, as the world keeps a carrier's activity).
+    moves_while_carrying: false
   threshold:
+    gone_after: null
     # fixed thresholds, or reinforced (lowered while working a task, raised otherwise).
     thresholds: fixed
     theta_initial: 5.0

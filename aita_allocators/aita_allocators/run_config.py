@@ -5,6 +5,7 @@ allocator package reads them without depending on the world.
 """
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -124,6 +125,14 @@ def run_config_from_mapping(data: Mapping[str, Any]) -> RunConfig:
     allocators = section(data, "allocators")
     if not isinstance(allocators, Mapping) or run.allocator not in allocators:
         raise ConfigError(f"allocators.{run.allocator}", "missing section for the chosen allocator")
+    own = allocators[run.allocator]
+    if isinstance(own, Mapping) and own.get("gone_after") is not None:
+        # An allocator's own forgetting time (the thesis' DAITA forgets a robot after 150 steps,
+        # its nest after 2000) replaces run.gone_after for its runs.
+        key = f"allocators.{run.allocator}.gone_after"
+        gone = own["gone_after"]
+        require(isinstance(gone, int) and not isinstance(gone, bool) and gone >= 1, key, "must be an integer >= 1")
+        run = dataclasses.replace(run, gone_after=gone)
     aita = section(data, "aita")
     ros = build(RosParams, section(data, "ros"), "ros")
     if ros.hosts is not None:

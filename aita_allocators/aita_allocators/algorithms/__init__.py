@@ -31,7 +31,8 @@ def make_params(name: str, section: Mapping[str, Any], aita: Mapping[str, Any] |
     if name not in classes:
         raise ConfigError("allocator", f"unknown allocator {name!r} (known: {', '.join(sorted(classes))})")
     params_cls = classes[name].Params
-    data = dict(section)
+    # ``gone_after`` in an allocator's section sets run.gone_after for it (run_config reads it).
+    data = {k: v for k, v in section.items() if k != "gone_after"}
     if "aita" in getattr(params_cls, "__dataclass_fields__", {}) and aita is not None:
         # An allocator's own ``aita:`` entries override the shared section (its variants).
         data["aita"] = _merged(aita, section.get("aita") or {})

@@ -1,7 +1,8 @@
 """CAITA, the robot side: report to the nest when home, obey its replies.
 
 A robot in the dump area, not carrying, reports at most every ``report_interval`` steps;
-one that has not heard from the nest for ``report_period`` steps walks home to report. A
+one that has not heard from the nest (or, ``timer_from: attempt``, not reported) for
+``report_period`` steps walks home to report. A
 reply (to last step's report) replaces the robot's task, state and potentials, unless the
 robot picked up a resource in between (then it keeps its task and reports again later). A
 lost report or reply leaves the robot on its last assignment: the nest is a single point
@@ -10,7 +11,7 @@ of failure. The nest's logic is :class:`~aita_allocators.algorithms.information_
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 
@@ -31,6 +32,9 @@ class CaitaParams:
     report_period: int
     # Minimum steps between two reports of a robot that stays home.
     report_interval: int
+    # What the walk-home timer counts from: the last reply (contact) or the last report sent,
+    # answered or not (attempt: the thesis' program).
+    timer_from: Literal["contact", "attempt"]
 
     def validate(self, prefix: str) -> None:
         require(self.report_period >= 1, sub(prefix, "report_period"), "must be >= 1 step")
@@ -74,7 +78,8 @@ class Caita(Allocator[CaitaState, CaitaParams]):
         home_free = obs.in_dump & ~obs.carrying & obs.active
         report = home_free & (obs.step - last_report >= params.report_interval)
         last_report[report] = obs.step
-        go_home = (obs.step - last_contact >= params.report_period) & ~obs.carrying
+        since = last_contact if params.timer_from == "contact" else np.maximum(last_report, 0)
+        go_home = (obs.step - since >= params.report_period) & ~obs.carrying
         batch = obs.robot_ids.shape[0]
         decision = Decision(task=aita.task, state=aita.state, potential=aita.potential, go_home=go_home,
                             report=report, demand_belief=np.full((batch, N_TASKS), np.nan))

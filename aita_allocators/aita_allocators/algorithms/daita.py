@@ -1,18 +1,25 @@
 """DAITA: distributed AITA. Each robot runs AITA on its own belief of demand and supply,
 built from what it hears: its memory of every robot's task, state and cumulative work,
 refreshed by gossip (every packet carries the sender's whole memory).
+
+``gossip: own_status`` is the thesis program's messaging instead: a packet carries only its
+sender's own task, state and cumulative work, and a receiver takes a given sender at most once
+per window of ``accept_window`` .. ``accept_window`` + N steps (drawn anew at each accepted
+packet); with ``gone_after: 150`` and ``round_period: 1``, ``rounds_while_carrying: true``
+it is the thesis' DAITA.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 
 from aita_allocators.core.aita import AitaParams, AitaState, aita_step
 from aita_allocators.core.gossip import Belief, GossipAllocator
 from aita_allocators.core.gossip_table import GossipTable
-from aita_allocators.core.interface import Decision, Observation
+from aita_allocators.core.interface import Decision, Inbox, Observation, Packets
+from aita_allocators.core.random import Stream
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import N_TASKS
 
@@ -26,9 +33,17 @@ class DaitaParams:
     # swarm (one packet per robot per step); rounds faster than that act on stale supply and
     # the swarm overshoots back and forth.
     round_period: int
+    # What a packet carries: the sender's whole table (table) or only its own status.
+    gossip: Literal["table", "own_status"]
+    # own_status: a receiver takes a sender at most once per window of accept_window ..
+    # accept_window + N steps.
+    accept_window: int
+    # Carriers run their rounds too (the thesis' program); else they keep their state.
+    rounds_while_carrying: bool
 
     def validate(self, prefix: str) -> None:
         require(self.round_period >= 1, sub(prefix, "round_period"), "must be >= 1 step")
+        require(self.accept_window >= 0, sub(prefix, "accept_window"), "must be >= 0 steps")
 
 
 @dataclass
@@ -37,6 +52,8 @@ class DaitaState:
 
     aita: AitaState
     memory: GossipTable
+    # own_status: [B, N] the first step at which each sender is taken again.
+    accept_from: np.ndarray
 
 
 class Daita(GossipAllocator[DaitaState, DaitaParams]):
@@ -49,7 +66,40 @@ class Daita(GossipAllocator[DaitaState, DaitaParams]):
     def initial_state(self, robot_ids: np.ndarray) -> DaitaState:
         """Resting, knowing nobody."""
         ids = np.asarray(robot_ids, np.int64)
-        return DaitaState(AitaState.initial(ids.shape[0], N_TASKS), GossipTable.initial(ids, self.context.roster))
+        # The windows only under own_status (an [B, N] array is what a 10,000-robot batch can spare least).
+        windows = self.context.roster if self.params.gossip == "own_status" else 0
+        return DaitaState(AitaState.initial(ids.shape[0], N_TASKS), GossipTable.initial(ids, self.context.roster),
+                          np.zeros((ids.shape[0], windows), np.int64))
+
+    def accept(self, state: DaitaState, obs: Observation) -> Inbox:
+        """own_status: the packets whose sender is not inside its window of this receiver."""
+        if self.params.gossip == "table":
+            return obs.inbox
+        packet = np.asarray(obs.inbox.packet, np.int64)
+        rows = np.flatnonzero(packet >= 0)
+        senders = obs.inbox.packets.sender[packet[rows]]
+        taken = obs.step >= state.accept_from[rows, senders]
+        window = self.rng.integers(Stream.GOSSIP_WINDOW, obs.robot_ids[rows], obs.step, self.context.roster + 1)[:, 0]
+        state.accept_from[rows[taken], senders[taken]] = obs.step + self.params.accept_window + window[taken]
+        kept = packet.copy()
+        kept[rows[~taken]] = -1
+        return Inbox(packet=kept, packets=obs.inbox.packets)
+
+    def free(self, obs: Observation) -> np.ndarray:
+        """Carriers take part in rounds only with ``rounds_while_carrying``."""
+        return obs.active if self.params.rounds_while_carrying else ~obs.carrying & obs.active
+
+    def packets(self, state: DaitaState) -> Packets:
+        """The whole table, or (own_status) only each sender's own entry."""
+        full = state.memory.packets(self.data(state))
+        if self.params.gossip == "table":
+            return full
+        rows = np.arange(full.sender.shape[0])
+        mine = np.zeros(full.heard.shape, bool)
+        mine[rows, full.sender] = True
+        return Packets(sender=full.sender, task=full.task, state=full.state,
+                       work=np.where(mine[:, :, None], full.work, 0).astype(full.work.dtype),
+                       heard=np.where(mine, full.heard, -1), data=full.data)
 
     def round_period(self) -> int:
         """Rounds wait for gossip to spread (see :class:`DaitaParams`)."""

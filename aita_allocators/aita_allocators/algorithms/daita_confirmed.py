@@ -30,7 +30,8 @@ class DaitaConfirmed(Daita):
     def initial_state(self, robot_ids: np.ndarray) -> ConfirmedState:
         """Resting, knowing nobody, no sample yet (read as OVERLOAD)."""
         base = super().initial_state(robot_ids)
-        return ConfirmedState(base.aita, base.memory, np.zeros((np.asarray(robot_ids).shape[0], N_TASKS), bool))
+        return ConfirmedState(base.aita, base.memory, base.accept_from,
+                              np.zeros((np.asarray(robot_ids).shape[0], N_TASKS), bool))
 
     def _round(self, state: DaitaState, deficit: np.ndarray, obs: Observation, free: np.ndarray) -> AitaState:
         assert isinstance(state, ConfirmedState)

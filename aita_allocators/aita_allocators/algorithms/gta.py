@@ -22,6 +22,9 @@ class GtaParams:
     """Which greedy rule."""
 
     variant: Literal["herd", "sequential"]
+    # herd: a robot takes the most demanded task even when no task is believed to lack anyone
+    # (never idle; ties to foraging), as the thesis' program does.
+    never_idle: bool
 
 
 def sequential_greedy(residual: np.ndarray, rank: np.ndarray) -> np.ndarray:
@@ -51,7 +54,7 @@ class Gta(TaskGossipAllocator[GtaParams]):
         demand = belief.demand
         if self.params.variant == "herd":
             best = np.argmax(demand, axis=1)
-            greedy = np.where(demand.max(axis=1) > 0, best, NO_TASK)
+            greedy = best if self.params.never_idle else np.where(demand.max(axis=1) > 0, best, NO_TASK)
         else:
             counted = belief.counted()
             rows = np.arange(obs.robot_ids.shape[0])

@@ -9,7 +9,10 @@ robot moves ``delta`` away from the nearer bound (a gap reaching ``x_min``/``x_m
 double; equal gaps: a random move in [-delta, delta]), and the bounds relax by ``phi``
 (forgetting). Robots thus spread so that each task gets a share of the swarm proportional to
 its demand. Demands are mapped to 1..``demand_levels`` as the thesis did:
-``ceil(d / max(d) * levels)``, and 1 where d <= 1. A carrying robot neither moves nor switches.
+``ceil(d / max(d) * levels)``, and 1 where d <= 1. A carrying robot neither moves nor switches,
+unless ``moves_while_carrying`` (the thesis' program: its age moves on, and the task it lands
+in is taken after the drop). ``start: forager`` starts every robot at the same age and bounds
+(the thesis: x = 2 between 1 and 511, a forager) instead of uniformly spread ages.
 """
 from __future__ import annotations
 
@@ -49,9 +52,19 @@ class PsiParams:
     author: PsiPreset
     thesis: PsiPreset
     demand_levels: int
+    # uniform: ages spread uniformly over the range; forager: every robot at start_x between
+    # start_low and start_high (the thesis' program: 2, 1 and 511).
+    start: Literal["uniform", "forager"]
+    start_x: float
+    start_low: float
+    start_high: float
+    moves_while_carrying: bool
 
     def validate(self, prefix: str) -> None:
         require(self.demand_levels >= 1, sub(prefix, "demand_levels"), "must be >= 1")
+        c = self.constants
+        require(c.x_min <= self.start_low <= self.start_x <= self.start_high <= c.x_max, sub(prefix, "start_x"),
+                f"need x_min <= start_low <= start_x <= start_high <= x_max ({c.x_min} .. {c.x_max})")
 
     @property
     def constants(self) -> PsiPreset:
@@ -124,11 +137,18 @@ class Psi(GossipAllocator[PsiState, PsiParams]):
     def initial_state(self, robot_ids: np.ndarray) -> PsiState:
         """Ages uniform over the range (keyed by robot), bounds open."""
         ids = np.asarray(robot_ids, np.int64)
-        c = self._c
-        x = c.x_min + (c.x_max - c.x_min) * self.rng.uniform(Stream.PSI_INIT, ids, 0)[:, 0]
+        c, p = self._c, self.params
         batch = ids.shape[0]
+        if p.start == "forager":
+            return PsiState(np.full(batch, p.start_x), np.full(batch, p.start_low), np.full(batch, p.start_high),
+                            GossipTable.initial(ids, self.context.roster))
+        x = c.x_min + (c.x_max - c.x_min) * self.rng.uniform(Stream.PSI_INIT, ids, 0)[:, 0]
         return PsiState(x, np.full(batch, c.x_min), np.full(batch, c.x_max),
                         GossipTable.initial(ids, self.context.roster))
+
+    def free(self, obs: Observation) -> np.ndarray:
+        """Carriers move their age too with ``moves_while_carrying``."""
+        return obs.active if self.params.moves_while_carrying else ~obs.carrying & obs.active
 
     def hear(self, state: PsiState, obs: Observation) -> None:
         """The neighbours' ages and tasks, read before the merge (the packets may be views of

@@ -9,7 +9,8 @@ The potential rule. The paper prints ``rho[t] = max(rho[t] + 1, 3)`` on lack. Ta
 the potential jumps to 3 on the first lack and then climbs past 3 whenever the 1/2 coin fails,
 so the robot is never a candidate again (the thesis' "stuck robot"). The default
 ``corrected`` rule is ``min(rho[t] + 1, 3)``; ``paper_literal`` keeps the printed rule so the
-flaw can be shown.
+flaw can be shown; ``uncapped`` is the thesis program's: ``rho[t] + 1`` without a cap, a
+candidate at ``rho[t] >= 3``.
 """
 from __future__ import annotations
 
@@ -27,7 +28,7 @@ from aita_allocators.core.vocabulary import NO_TASK, State
 # Plain ints for the hot loop (IntEnum attribute access costs a Python call each time).
 _RESTING, _FIRST, _SECOND, _TEMP, _CORE = (int(s) for s in State)
 
-PotentialRule = Literal["corrected", "paper_literal"]
+PotentialRule = Literal["corrected", "paper_literal", "uncapped"]
 
 
 @dataclass(frozen=True)
@@ -92,9 +93,11 @@ def aita_round(current: AitaState, lack: np.ndarray, u_join: np.ndarray, u_choic
 
     # RESTING: update potentials, then maybe join one candidate task.
     resting = state == _RESTING
-    grown = np.minimum(rho + 1, top) if params.potential_rule == "corrected" else np.maximum(rho + 1, top)
+    rule = params.potential_rule
+    grown = np.minimum(rho + 1, top) if rule == "corrected" else np.maximum(rho + 1, top) \
+        if rule == "paper_literal" else np.minimum(rho + 1, np.iinfo(rho.dtype).max)
     rho_resting = np.where(lack, grown, 0).astype(rho.dtype)
-    candidates = rho_resting == top
+    candidates = rho_resting >= top if rule == "uncapped" else rho_resting == top
     n_candidates = candidates.sum(axis=1)
     join = resting & (n_candidates > 0) & (u_join < params.p_join)
     # The k-th candidate, k uniform in [0, n_candidates).

@@ -18,7 +18,7 @@ from typing import Protocol, TypeVar
 import numpy as np
 
 from aita_allocators.core.gossip_table import GossipTable
-from aita_allocators.core.interface import Allocator, Decision, Observation, Packets
+from aita_allocators.core.interface import Allocator, Decision, Inbox, Observation, Packets
 from aita_allocators.core.simple_states import decision_for, state_of
 from aita_allocators.core.vocabulary import NO_TASK
 
@@ -68,11 +68,11 @@ class GossipAllocator(Allocator[GS, P]):
         dominate the cost)."""
         self.hear(state, obs)
         table = state.memory
-        table.merge(obs.inbox)
+        table.merge(self.accept(state, obs))
         task, aita_state = self.labels(state)
         table.note_self(obs.step, task, aita_state, obs.work_done)
         belief = Belief(table, obs.step, self.context.gone_after, table.demand(obs.step, self.context.demand))
-        free = ~obs.carrying & obs.active & (obs.step % self.round_period() == 0)
+        free = self.free(obs) & (obs.step % self.round_period() == 0)
         state = self.act(state, obs, belief, free)
         task, aita_state = self.labels(state)
         table.note_self(obs.step, task, aita_state, obs.work_done)
@@ -81,6 +81,14 @@ class GossipAllocator(Allocator[GS, P]):
     def hear(self, state: GS, obs: Observation) -> None:
         """Read what this step's packets carry besides the table, before the merge changes it
         (the packets may be views of the very table being merged into). Default: nothing."""
+
+    def accept(self, state: GS, obs: Observation) -> Inbox:
+        """The packets merged into the table (default: every delivered one)."""
+        return obs.inbox
+
+    def free(self, obs: Observation) -> np.ndarray:
+        """The robots that may act on a round step (default: in the arena, not carrying)."""
+        return ~obs.carrying & obs.active
 
     def round_period(self) -> int:
         """Steps between two rounds of a robot (1: every step)."""
