@@ -30,6 +30,13 @@ def area_at(x: float, y: float, areas: np.ndarray) -> int:
 
 
 @nb.njit(cache=True, inline="always")
+def well_inside(code: int, x: float, y: float, margin: float, areas: np.ndarray) -> bool:
+    """Whether a point lies in nest area ``code`` at least ``margin`` from its edges."""
+    return (areas[code, 0] + margin <= x <= areas[code, 2] - margin
+            and areas[code, 1] + margin <= y <= areas[code, 3] - margin)
+
+
+@nb.njit(cache=True, inline="always")
 def point_in(code: int, u0: float, u1: float, margin: float, box: Box) -> tuple[float, float]:
     """A point inside an area (FORAGE: anywhere in the box) from two uniforms."""
     if code == FORAGE:

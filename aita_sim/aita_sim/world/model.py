@@ -205,7 +205,7 @@ class World:
         navigation.travelled(old, s.pos, live, s.distance)
         resources.drop(k, key, live, s.carrying, s.pos, s.waypoint, s.work, s.res_pos, s.res_stage, s.res_carrier,
                        p.waypoint_reached, a.areas, marker, self._drop_wait, s.dwell_kind, s.dwell_until,
-                       p.return_to_pickup, s.forage_step, s.returning)
+                       p.return_to_pickup, s.forage_step, s.returning, 2 * p.radius)
         resources.pick(k, key, box, p.pickup_radius, p.radius, live, s.carrying, s.activity, s.leaving, s.pos,
                        s.waypoint, s.waypoint_step, s.res_pos, s.res_stage, s.res_carrier, s.forage_point,
                        s.forage_step, marker, self._pick_hold, s.dwell_kind, s.dwell_until)

@@ -11,7 +11,7 @@ from aita_allocators.core.random import Stream, uniform_at
 from aita_sim.world import draws
 from aita_sim.world.arena import DUMP, FORAGE, TRANSIT, WASTE
 from aita_sim.world.cells import cell_list
-from aita_sim.world.geometry import Box, area_at, point_in
+from aita_sim.world.geometry import Box, area_at, point_in, well_inside
 
 # Resource stages, as in aita_msgs/WorldSnapshot. A task picks the stage equal to its index.
 RAW, DUMPED, IN_TRANSIT, PROCESSED = 0, 1, 2, 3
@@ -38,9 +38,10 @@ def release(k: int, dwell_kind: np.ndarray, dwell_until: np.ndarray, waypoint_st
 def drop(k: int, seed_key: np.uint64, live: np.ndarray, carrying: np.ndarray, pos: np.ndarray, waypoint: np.ndarray,
          work: np.ndarray, res_pos: np.ndarray, res_stage: np.ndarray, res_carrier: np.ndarray, reached_m: float,
          areas: np.ndarray, marker: bool, drop_wait: np.ndarray, dwell_kind: np.ndarray, dwell_until: np.ndarray,
-         return_to_pickup: bool, forage_step: np.ndarray, returning: np.ndarray) -> None:
-    """A carrier at its drop point (with marker drop points: anywhere in the area), inside the
-    right area, puts its resource down: the resource moves one stage on and the robot's work
+         return_to_pickup: bool, forage_step: np.ndarray, returning: np.ndarray, margin: float) -> None:
+    """A carrier at its drop point inside the right area (with marker drop points: as soon as
+    it is ``margin`` inside the area, where the next task's searchers reach it), puts its
+    resource down: the resource moves one stage on and the robot's work
     counter of that stage's task grows. With a drop wait [low, high] for the stage, it first
     stands there a uniform number of steps in that range, and the drop counts when they are over."""
     for i in range(pos.shape[0]):
@@ -52,10 +53,14 @@ def drop(k: int, seed_key: np.uint64, live: np.ndarray, carrying: np.ndarray, po
             if k < dwell_until[i]:
                 continue
         else:
-            dx, dy = waypoint[i, 0] - pos[i, 0], waypoint[i, 1] - pos[i, 1]
-            there = marker or np.sqrt(dx * dx + dy * dy) < reached_m
-            if not (there and area_at(pos[i, 0], pos[i, 1], areas) == DROP_AREA[stage]):
-                continue
+            if marker:
+                if not well_inside(DROP_AREA[stage], pos[i, 0], pos[i, 1], margin, areas):
+                    continue
+            else:
+                dx, dy = waypoint[i, 0] - pos[i, 0], waypoint[i, 1] - pos[i, 1]
+                reached = np.sqrt(dx * dx + dy * dy) < reached_m
+                if not (reached and area_at(pos[i, 0], pos[i, 1], areas) == DROP_AREA[stage]):
+                    continue
             low, high = drop_wait[stage, 0], drop_wait[stage, 1]
             if high > 0:
                 u = uniform_at(seed_key, WORLD_STREAM, i, k, 0, DROP_WAIT)
