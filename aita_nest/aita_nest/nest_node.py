@@ -16,6 +16,7 @@ from rclpy.node import Node
 
 from aita_allocators import graph
 from aita_allocators.algorithms import create_information_centre, uses_nest
+from aita_allocators.core.aita import potential_ceiling
 from aita_allocators.core.interface import Context
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import convert, qos
@@ -59,6 +60,8 @@ class NestNode(Node):
         self.viewed_step = -1
         self.ready_pub = SealedPublisher(self, NestReady, graph.NEST_READY, qos.LATCHED, self.key)
         self.clients_needed = exp.run.robots if uses_nest(exp.run.allocator) else 0
+        aita = getattr(exp.allocator_params, "aita", None)
+        self.potential_max = potential_ceiling(aita) if aita is not None else 3
         self._timer = self.create_timer(0.05, self._tick)
         fix_parameters(self, self.rejected)
 
@@ -97,7 +100,7 @@ class NestNode(Node):
         report = (int(request.step), int(request.robot_id))
         if (sealed is None or sealed.startswith("replayed")) and report in self.answered:
             return self.replies.seal_message(graph.REPORT_SERVICE, self.answered[report])
-        problem = sealed or report_problem(request, self.exp.run.robots, self.latest_step)
+        problem = sealed or report_problem(request, self.exp.run.robots, self.latest_step, self.potential_max)
         if problem is None and self.information_centre is None:
             problem = f"allocator {self.exp.run.allocator} has no nest side"
         if problem is not None or self.information_centre is None:

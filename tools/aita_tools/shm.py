@@ -13,7 +13,7 @@ def shm_files() -> set[str]:
         return set()
 
 
-def _openshm_files() -> set[str]:
+def held_shm_files() -> set[str]:
     """/dev/shm files some process still has open or mapped."""
     held = set()
     for pid in os.listdir("/proc"):
@@ -36,7 +36,7 @@ def clean_shm(before: set[str]) -> list[str]:
     """Remove Fast DDS shared-memory files this run created that nobody holds any more
     (left behind when a process was killed)."""
     removed = []
-    held = _openshm_files()
+    held = held_shm_files()
     for name in sorted(shm_files() - before - held):
         try:
             os.unlink(f"/dev/shm/{name}")

@@ -29,6 +29,9 @@ from aita_allocators.core.vocabulary import NO_TASK, State
 _RESTING, _FIRST, _SECOND, _TEMP, _CORE = (int(s) for s in State)
 
 PotentialRule = Literal["corrected", "paper_literal", "uncapped"]
+# Where "uncapped" potentials stop: what the nest's messages carry (uint8).
+POTENTIAL_CEILING = 255
+
 
 
 @dataclass(frozen=True)
@@ -49,6 +52,11 @@ class AitaParams:
         for name in ("p_join", "p_reserve_to_temp"):
             value = getattr(self, name)
             require(0.0 <= value <= 1.0, sub(prefix, name), f"must be a probability in [0, 1], got {value}")
+
+
+def potential_ceiling(params: AitaParams) -> int:
+    """The largest potential the rule can produce."""
+    return params.potential_max if params.potential_rule == "corrected" else POTENTIAL_CEILING
 
 
 @dataclass
@@ -94,8 +102,10 @@ def aita_round(current: AitaState, lack: np.ndarray, u_join: np.ndarray, u_choic
     # RESTING: update potentials, then maybe join one candidate task.
     resting = state == _RESTING
     rule = params.potential_rule
-    grown = np.minimum(rho + 1, top) if rule == "corrected" else np.maximum(rho + 1, top) \
-        if rule == "paper_literal" else np.minimum(rho + 1, np.iinfo(rho.dtype).max)
+    # Above 3 a potential only tells "stuck" (paper_literal) or "still a candidate" (uncapped):
+    # both stop at the ceiling the messages carry, which changes no decision.
+    grown = np.minimum(rho + 1, top) if rule == "corrected" else np.minimum(
+        np.maximum(rho + 1, top) if rule == "paper_literal" else rho + 1, POTENTIAL_CEILING)
     rho_resting = np.where(lack, grown, 0).astype(rho.dtype)
     candidates = rho_resting >= top if rule == "uncapped" else rho_resting == top
     n_candidates = candidates.sum(axis=1)

@@ -60,15 +60,16 @@ def assignment_problem(msg: Any, roster: int, step: int) -> str | None:
     return None
 
 
-def report_problem(request: Any, roster: int, latest_step: int) -> str | None:
-    """A CAITA report: the robot exists, the step does not go back in time, values in range."""
+def report_problem(request: Any, roster: int, latest_step: int, potential_max: int = 3) -> str | None:
+    """A CAITA report: the robot exists, the step does not go back in time, values in range
+    (potentials up to what the run's potential rule produces)."""
     if not 0 <= request.robot_id < roster:
         return f"robot_id {request.robot_id} not in the roster"
     if request.step < latest_step:
         return f"step {request.step} before {latest_step}"
     if not _task_ok(request.task) or not _state_ok(request.state):
         return "task or state out of range"
-    if any(int(p) > 3 for p in request.potentials):
+    if any(int(p) > potential_max for p in request.potentials):
         return "potential out of range"
     return None
 

@@ -38,6 +38,14 @@ def shm_files() -> set[str]:
     return {f for f in os.listdir("/dev/shm") if "fastrtps" in f or "fastdds" in f}
 
 
+def left_behind(before: set[str]) -> set[str]:
+    """Fast DDS files made since ``before`` that no process holds: what a run leaked (other DDS
+    processes on the host, another test run among them, hold theirs while they live)."""
+    from aita_tools.shm import held_shm_files
+
+    return shm_files() - before - held_shm_files()
+
+
 def processes_mentioning(text: str) -> list[int]:
     found = []
     for pid in os.listdir("/proc"):
@@ -65,7 +73,23 @@ def test_ros_run_equals_the_in_process_run(tmp_path: Path, allocator: str) -> No
     assert a["steps"] == 150
     # Nothing of the node set survives the launcher.
     assert processes_mentioning(str(tmp_path / "ros")) == []
-    assert shm_files() - before == set()
+    assert left_behind(before) == set()
+
+
+@pytest.mark.parametrize("allocator", ["caita", "daita", "gta", "psi", "rnd", "threshold"])
+def test_the_thesis_profile_runs_alike_in_both_engines(tmp_path: Path, allocator: str) -> None:
+    """configs/thesis_code.yaml (holds, waits, random walks, own-status gossip, ...): long
+    enough for foragers to drop after their waits and processors to hold and carry."""
+    args = ["thesis_code.yaml", "--allocator", allocator, "--robots", "8", "--steps", "900",
+            "--set", "run.target_processed=null", "--quiet", "--no-figures"]
+    ros = aita("run", "--engine", "ros", *args, "--out", str(tmp_path / "ros"))
+    assert ros.returncode == 0, ros.stderr[-3000:]
+    inproc = aita("run", "--engine", "inproc", *args, "--out", str(tmp_path / "inproc"))
+    assert inproc.returncode == 0, inproc.stderr[-3000:]
+    a, b = json.loads(ros.stdout), json.loads(inproc.stdout)
+    for key in set(a) - {"engine", "wall_s"}:
+        assert a[key] == b[key], (key, a[key], b[key])
+    assert a["steps"] == 900 and a["total_distance_m"] > 0
 
 
 def test_the_ros_bag_opens_in_rosbags(tmp_path: Path) -> None:
@@ -337,7 +361,7 @@ def test_two_runs_at_once_never_see_each_other(tmp_path: Path) -> None:
         a, b = json.loads(stdout), json.loads(inproc.stdout)
         assert {k: a[k] for k in a if k not in ("engine", "wall_s")} == {k: b[k] for k in b
                                                                           if k not in ("engine", "wall_s")}
-    assert shm_files() - before == set()
+    assert left_behind(before) == set()
 
 
 def test_a_failed_start_leaves_nothing_behind(tmp_path: Path) -> None:
@@ -358,7 +382,7 @@ def test_a_failed_start_leaves_nothing_behind(tmp_path: Path) -> None:
     with pytest.raises(UserError, match="world node stopped|did not come up"):
         run_ros(exp, out, progress=False)
     assert processes_mentioning(str(out)) == []
-    assert shm_files() - before == set()
+    assert left_behind(before) == set()
 
 
 def test_robots_killed_mid_run_leave_a_run_that_completes_like_in_process(tmp_path: Path) -> None:
@@ -376,7 +400,7 @@ def test_robots_killed_mid_run_leave_a_run_that_completes_like_in_process(tmp_pa
     assert a["steps"] == 400
     assert (tmp_path / "ros" / "logs" / "robot_2.log").is_file()  # they had processes of their own
     assert processes_mentioning(str(tmp_path / "ros")) == []
-    assert shm_files() - before == set()  # the killed processes' shared memory was cleaned
+    assert left_behind(before) == set()  # the killed processes' shared memory was cleaned
     from rosbags.highlevel import AnyReader
 
     with AnyReader([tmp_path / "ros" / "bag"]) as reader:
