@@ -1,4 +1,4 @@
-# Beyond the thesis (issue 8): every allocator, the thesis' five and the new ones, on
+# Beyond the thesis: every allocator, the thesis' five and the new ones, on
 # experiment 1 (steps to process 150 resources), experiment 2 (30,000 steps: squared error,
 # distance, switches) and the noise sweep; 40 robots, 5 seeds, p_noise 0.3 unless swept.
 # `aita sweep beyond.yaml --report`. The groups match configs/thesis.yaml point for point, so

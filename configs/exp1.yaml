@@ -1,6 +1,6 @@
 # Experiment 1, completion: collect, process and clean 150 resources as fast as possible.
 # Foraging demand starts at 50 and grows by 5 every 500 steps. `aita run exp1.yaml` runs the
-# first point of the grid; `aita sweep exp1.yaml` (issue 6) runs the whole grid.
+# first point of the grid; `aita sweep exp1.yaml` runs the whole grid.
 extends: default.yaml
 
 run:

@@ -68,22 +68,25 @@ def choose_goals(k: int, seed_key: np.uint64, goals: GoalParams, box: Box, live:
         region = SEARCH_AREA[activity[i]] if activity[i] >= 0 else DUMP
         if go_home[i] and not carries:
             region = DUMP
-        if changed[i] or activity[i] != FORAGING or carries:
+        searching_raw = live[i] and not carries and activity[i] == FORAGING and region == FORAGE
+        if changed[i] or not searching_raw:
             returning[i] = False
-        if goals.random_walk and live[i] and not carries and activity[i] == FORAGING and region == FORAGE:
-            if returning[i]:
-                dx, dy = forage_point[i, 0] - pos[i, 0], forage_point[i, 1] - pos[i, 1]
-                if np.sqrt(dx * dx + dy * dy) < reached_m:
-                    returning[i] = False
-                else:
-                    waypoint[i, 0], waypoint[i, 1], waypoint_step[i] = forage_point[i, 0], forage_point[i, 1], k
-            if not returning[i]:
-                turn = (2 * uniform_at(seed_key, WORLD_STREAM, i, k, 0, RANDOM_WALK) - 1) * goals.walk_turn
-                direction = heading[i] + turn
-                x = min(max(pos[i, 0] + WALK_LOOKAHEAD_M * np.cos(direction), -half_w + lo), half_w - lo)
-                y = min(max(pos[i, 1] + WALK_LOOKAHEAD_M * np.sin(direction), -half_h + lo), half_h - lo)
-                waypoint[i, 0], waypoint[i, 1], waypoint_step[i] = x, y, k
-                speed[i] = goals.walk_speed
+        if returning[i]:
+            # Back to the last pick-up point at full speed; from there it searches again.
+            dx, dy = forage_point[i, 0] - pos[i, 0], forage_point[i, 1] - pos[i, 1]
+            if np.sqrt(dx * dx + dy * dy) < reached_m:
+                returning[i] = False
+            else:
+                waypoint[i, 0], waypoint[i, 1], waypoint_step[i] = forage_point[i, 0], forage_point[i, 1], k
+                stop[i] = False
+                continue
+        if goals.random_walk and searching_raw:
+            turn = (2 * uniform_at(seed_key, WORLD_STREAM, i, k, 0, RANDOM_WALK) - 1) * goals.walk_turn
+            direction = heading[i] + turn
+            x = min(max(pos[i, 0] + WALK_LOOKAHEAD_M * np.cos(direction), -half_w + lo), half_w - lo)
+            y = min(max(pos[i, 1] + WALK_LOOKAHEAD_M * np.sin(direction), -half_h + lo), half_h - lo)
+            waypoint[i, 0], waypoint[i, 1], waypoint_step[i] = x, y, k
+            speed[i] = goals.walk_speed
             stop[i] = False
             continue
         dx, dy = waypoint[i, 0] - pos[i, 0], waypoint[i, 1] - pos[i, 1]

@@ -4,6 +4,7 @@ home. The default model has none of them (tested throughout test_model)."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.core.vocabulary import NO_TASK, State
@@ -102,8 +103,9 @@ def test_a_random_walking_forager_moves_about_a_centimetre_a_step(experiment) ->
     assert np.median(straight.state.distance) > 2 * np.median(s.distance)  # top speed 0.02 m a step
 
 
-def test_after_its_drop_a_forager_drives_back_to_where_it_picked_up(experiment) -> None:
-    world = make_world(experiment, "robot.search=random_walk", "robot.return_to_pickup=true")
+@pytest.mark.parametrize("search", ["random_walk", "waypoints"])
+def test_after_its_drop_a_forager_drives_back_to_where_it_picked_up(experiment, search: str) -> None:
+    world = make_world(experiment, f"robot.search={search}", "robot.return_to_pickup=true")
     s = world.state
     found = np.array([3.0, 1.0])
     put_resource(world, found, RAW)
