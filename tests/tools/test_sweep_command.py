@@ -71,3 +71,23 @@ def test_a_sweep_runs_on_a_local_dask_cluster_reports_a_failure_and_resumes(tmp_
         figure = out / "figures" / f"{name}.png"
         assert figure.stat().st_size > 10_000, name
         assert f"figures/{name}.png" in text
+
+
+def test_two_sweeps_are_drawn_side_by_side_with_each_mechanism_alone(tmp_path: Path, tiny_sweep) -> None:
+    from aita_tools.figures.models import experiment_of
+
+    config = tiny_sweep("    - {allocators: [rnd], robots: [5], robot.search: [random_walk]}\n")
+    sweeps = []
+    for name in ("sweep-default", "sweep-profile"):
+        result = sweep(str(config), "--out", str(tmp_path / name), "--workers", "1")
+        assert result.returncode == 0, result.stderr[-2000:]
+        sweeps.append(tmp_path / name)
+    drawn = subprocess.run([sys.executable, "-m", "aita_tools.cli", "plot", *map(str, sweeps)], capture_output=True,
+                           text=True, timeout=300)
+    assert drawn.returncode == 0, drawn.stderr
+    models = sweeps[0] / "figures" / "models.png"
+    assert str(models) in drawn.stdout and models.stat().st_size > 20_000
+    assert (sweeps[0] / "figures" / "ablation.png").stat().st_size > 15_000
+    assert experiment_of({"label": "rnd x5"}) == "exp1"
+    assert experiment_of({"label": "rnd x5 robot.search=random_walk"}) == "robot.search=random_walk"
+    assert experiment_of({"label": "rnd x40 run.target_processed=None,run.max_steps=30000"}) == "exp2"

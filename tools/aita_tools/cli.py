@@ -41,6 +41,22 @@ def _plot(args: argparse.Namespace) -> int:
 
     from aita_tools.figures.arena import animation_from_bag, arena_from_bag
 
+    if len(args.target) > 1 and all((Path(t) / "results.json").is_file() for t in args.target):
+        # Several sweeps of the same allocators: their world models side by side, and what each
+        # mechanism alone does where a sweep switches them on one at a time.
+        from aita_tools.figures.models import ablation, experiment_of, model_comparison
+        from aita_tools.report_command import load_sweep
+
+        sweeps = [Path(t) for t in args.target]
+        names = [s.name.removeprefix("sweep-") for s in sweeps]
+        figure = Path(args.out) if args.out else sweeps[0] / "figures" / "models.png"
+        figure.parent.mkdir(parents=True, exist_ok=True)
+        print(model_comparison(sweeps, names, figure))
+        for sweep in sweeps:
+            if any(experiment_of(r) not in ("exp1", "exp2") for r in load_sweep(sweep)[0]):
+                (sweep / "figures").mkdir(exist_ok=True)
+                print(ablation(sweep, sweep / "figures" / "ablation.png"))
+        return 0
     if len(args.target) > 1:
         from aita_tools.figures.compare import compare_runs
 
@@ -182,7 +198,8 @@ def build_parser() -> argparse.ArgumentParser:
     metrics.add_argument("--out", help="folder for the metric files (default: RUN/metrics)")
     metrics.add_argument("--target", type=int, help="resources that count as completion (default: the run's)")
     plot = add("plot", "Draw figures of a run (arena, or a GIF with --gif), of a sweep, or compare runs.", _plot)
-    plot.add_argument("target", nargs="+", help="run folder or sweep folder; several run folders: a comparison")
+    plot.add_argument("target", nargs="+", help="run folder or sweep folder; several run folders: a comparison; "
+                                                "several sweeps: their world models side by side")
     plot.add_argument("--out", help="comparison figure to write (default: compare.png beside the first run); "
                       "with --only: the folder for the subset's figures")
     plot.add_argument("--only", help="sweep: only runs whose configuration label contains this (or any of "
