@@ -48,7 +48,9 @@ def _plot(args: argparse.Namespace) -> int:
         from aita_tools.report_command import load_sweep
 
         sweeps = [Path(t) for t in args.target]
-        names = [s.name.removeprefix("sweep-") for s in sweeps]
+        names = args.labels.split(",") if args.labels else [s.name.removeprefix("sweep-") for s in sweeps]
+        if len(names) != len(sweeps):
+            raise UserError(f"--labels: {len(names)} labels for {len(sweeps)} sweeps")
         figure = Path(args.out) if args.out else sweeps[0] / "figures" / "models.png"
         figure.parent.mkdir(parents=True, exist_ok=True)
         print(model_comparison(sweeps, names, figure))
@@ -205,6 +207,8 @@ def build_parser() -> argparse.ArgumentParser:
     plot.add_argument("--only", help="sweep: only runs whose configuration label contains this (or any of "
                       "several, comma separated), e.g. one experiment of configs/thesis.yaml")
     plot.add_argument("--exclude", help="sweep, with --only: leave out labels containing this (comma separated)")
+    plot.add_argument("--labels", help="several sweeps: their names in the figure, comma separated "
+                                       "(default: the folder names)")
     plot.add_argument("--step", type=int, help="snapshot nearest this step (default: the last)")
     plot.add_argument("--gif", action="store_true", help="also render an animation of the run")
     plot.add_argument("--fps", type=int, default=10, help="GIF frames per second")

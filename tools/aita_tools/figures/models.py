@@ -3,6 +3,8 @@ the thesis profile, ``aita plot SWEEP_A SWEEP_B``), and what each mechanism swit
 does (the one-mechanism groups of a sweep)."""
 from __future__ import annotations
 
+import re
+import textwrap
 from collections import defaultdict
 from pathlib import Path
 from typing import Any
@@ -62,7 +64,8 @@ def model_comparison(sweeps: list[Path], names: list[str], out: Path) -> Path:
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.5))
     _bars(axes[0], models, "exp1", "completion_step", "Experiment 1: steps to process 150 resources")
     _bars(axes[1], models, "exp2", "mean_squared_error", "Experiment 2: mean squared error (log)", log=True)
-    _bars(axes[2], models, "exp2", "task_switches_mean", "Experiment 2: task switches per robot (thesis count)")
+    _bars(axes[2], models, "exp2", "task_switches_mean", "Experiment 2: task switches per robot (thesis count, log)",
+          log=True)
     axes[0].set_ylabel("steps")
     axes[0].legend(fontsize=9)
     return save(fig, out)
@@ -80,7 +83,7 @@ def ablation(sweep: Path, out: Path) -> Path:
         counts[(experiment_of(row), row["allocator"])] += 1
     allocators = sorted({a for (e, a) in counts if e != "exp1"})
     settings = ["exp1"] + sorted({e for (e, a) in counts if e != "exp1"})
-    fig, axis = plt.subplots(figsize=(10, 0.45 * len(settings) * len(allocators) + 1.5))
+    fig, axis = plt.subplots(figsize=(10, 0.28 * len(settings) * len(allocators) + 1.6))
     height = 0.8 / len(allocators)
     for a, allocator in enumerate(allocators):
         y = np.arange(len(settings)) + (a - (len(allocators) - 1) / 2) * height
@@ -90,9 +93,10 @@ def ablation(sweep: Path, out: Path) -> Path:
             done, total = len(values[(s, allocator)]), counts[(s, allocator)]
             if total and done < total:
                 axis.text(0.0 if np.isnan(m) else float(m), yy, f"  {done}/{total} done", va="center", fontsize=7)
-    labels = ["default model" if s == "exp1" else s.replace("allocators.daita.", "").replace(",", ", ")
-              for s in settings]
-    axis.set_yticks(np.arange(len(settings)), [label[:60] for label in labels], fontsize=8)
+    labels = ["default model" if s == "exp1" else
+              textwrap.fill(re.sub(r"allocators\.\w+\.|aita\.feedback\.|aita\.|robot\.|stages\.", "", s)
+                            .replace(",", ", "), 42) for s in settings]
+    axis.set_yticks(np.arange(len(settings)), labels, fontsize=8)
     axis.invert_yaxis()
     axis.set_xlabel("steps to process 150 resources (mean of the seeds that finished)")
     axis.set_title("Experiment 1, one thesis mechanism at a time (40 robots)")
