@@ -502,7 +502,9 @@ def test_a_bag_cut_by_sigkill_is_recovered(tmp_path: Path, experiment) -> None:
         deadline = time.monotonic() + 30
         while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
             rclpy.spin_once(node, timeout_sec=0.1)
-        for step in range(120):  # ~20 kB each: several 1 MiB chunks
+        # ~20 kB each: several 1 MiB chunks. Fewer than the recorder's 100-sample reader history: a
+        # recorder slowed by a loaded host must not lose the first of the burst (seen: 20 lost of 120).
+        for step in range(90):
             snap = WorldSnapshot(step=step, robot_x=[0.0, 1.0], robot_y=[0.0, 1.0], robot_theta=[0.0, 0.0],
                                  robot_task=[0, -1], robot_state=[4, 0], robot_carrying=[False, False],
                                  robot_active=[True, True], robot_distance=[0.0, 0.0], robot_activity_changes=[0, 0],
@@ -512,10 +514,10 @@ def test_a_bag_cut_by_sigkill_is_recovered(tmp_path: Path, experiment) -> None:
             snap.resource_stage = np.zeros(2500, np.uint8)
             pub.publish(sealer.seal(graph.SNAPSHOT, serialize_message(snap)))
         pub.wait_for_all_acked()
-        # Wait until the recorder has written most of the 120 snapshots (with the viewers' markers
-        # built from each, about 120 kB apiece: 14.6 MB in all).
+        # Wait until the recorder has written most of the 90 snapshots (with the viewers' markers
+        # built from each, about 120 kB apiece: 11 MB in all).
         deadline = time.monotonic() + 60
-        while time.monotonic() < deadline and sum(f.stat().st_size for f in bag.glob("*.mcap")) < 11_000_000:
+        while time.monotonic() < deadline and sum(f.stat().st_size for f in bag.glob("*.mcap")) < 8_000_000:
             time.sleep(0.1)  # polling the file the recorder writes, bounded by the deadline
         recorder.kill()
         recorder.wait(timeout=10)
