@@ -11,6 +11,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter Development NumPy)
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Assignment.msg"
   "msg/RobotStatus.msg"
+  "msg/StatusRows.msg"
   "msg/RobotStatuses.msg"
   "msg/WorldSensing.msg"
   "msg/RadioDelivery.msg"

@@ -7,7 +7,7 @@ uint32 step
 # message, made with the run's key. Receivers drop a message whose seal does not check;
 # bags keep it zeroed. It stays right after `step` (CDR offsets 8..40).
 uint8[32] seal
-# Per receiver (robot id): index into statuses of the broadcast it received, or -1.
+# Per receiver (robot id): row of statuses holding the broadcast it received, or -1.
 int16[] packet
-# The delivered broadcasts, each sender at most once (status.robot_id is the sender).
-RobotStatus[] statuses
+# The delivered broadcasts, each sender at most once (robot_id is the sender), sent at step - 1.
+StatusRows statuses

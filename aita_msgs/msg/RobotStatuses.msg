@@ -1,6 +1,6 @@
 # The statuses of the robots one process hosts, for one step: one message per robot process
-# per step instead of one per robot (each robot node still computes its own status).
-# The recorder writes each robot's status to that robot's /robot_<i>/status in the bag.
+# per step instead of one per robot (each robot node still computes its own row).
+# The recorder writes each robot's row to that robot's /robot_<i>/status in the bag.
 
 # Simulation step the statuses refer to (first, at CDR offset 4: the recorder reads it raw).
 uint32 step
@@ -8,5 +8,5 @@ uint32 step
 # message, made with the run's key. Receivers drop a message whose seal does not check;
 # bags keep it zeroed. It stays right after `step` (CDR offsets 8..40).
 uint8[32] seal
-# One status per robot of the process, each from its own allocator.
-RobotStatus[] statuses
+# One row per robot of the process, each from its own allocator.
+StatusRows statuses

@@ -11,6 +11,7 @@ from aita_msgs.msg import (
     RadioDelivery,
     RadioStats,
     RobotStatus,
+    StatusRows,
     WorldSensing,
     WorldSnapshot,
 )
@@ -49,10 +50,11 @@ def test_robot_status_round_trips() -> None:
     assert list(back.known_work) == [1, 2, 3, 4, 5, 6]
 
 
-def test_radio_delivery_nests_each_broadcast_once() -> None:
-    delivery = RadioDelivery(step=42, packet=[0, -1, 0], statuses=[_status()])
+def test_radio_delivery_carries_each_broadcast_once_as_a_row() -> None:
+    rows = StatusRows(robot_id=[3], task=[1], known_count=[2], known_ids=[3, 4], known_work=[1, 2, 3, 4, 5, 6])
+    delivery = RadioDelivery(step=42, packet=[0, -1, 0], statuses=rows)
     back = deserialize_message(serialize_message(delivery), RadioDelivery)
-    assert list(back.packet) == [0, -1, 0] and back.statuses[0] == _status()
+    assert list(back.packet) == [0, -1, 0] and back.statuses == rows
 
 
 def test_the_recorder_finds_step_robot_and_live_at_fixed_offsets() -> None:

@@ -5,8 +5,8 @@ written as they arrive, as CDR bytes with the seal zeroed (no deserialisation), 
 with the simulated time of the step they carry; /clock is written with each step's
 demand/supply and the viewers' topics beside each snapshot, never taken from the network
 (they carry no seal). Robot statuses are kept at the status decimation: the
-robot processes' RobotStatuses of those steps are opened and each live robot's status goes to
-its own /robot_<i>/status, as the in-process engine writes it.
+robot processes' RobotStatuses of those steps are opened and each live robot's row goes to
+its own /robot_<i>/status as a RobotStatus, as the in-process engine writes it.
 The bag is finalised on SIGINT/SIGTERM, or by itself once the world has announced its last
 step and that step's demand/supply and snapshot are in.
 """
@@ -18,15 +18,17 @@ import sys
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from rclpy.node import Node
 
 from aita_allocators import graph
 from aita_allocators.algorithms import uses_nest
-from aita_allocators.ros import qos
+from aita_allocators.ros import qos, status_rows
 from aita_allocators.ros.pinning import fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import message_class, node_main
 from aita_allocators.ros.seal import load_run_key
-from aita_allocators.ros.validate import Rejections, snapshot_problem, status_problem
+from aita_allocators.ros.status_rows import MalformedRows
+from aita_allocators.ros.validate import Rejections, rows_problem, snapshot_problem
 from aita_sim.recording import messages
 from aita_sim.recording.bag import BagWriter
 from aita_sim.ros import viewers
@@ -145,27 +147,28 @@ class RecorderNode(Node):
         self._write(graph.MARKERS, step, serialize_message(markers), True)
 
     def _on_statuses(self, data: bytes) -> None:
-        """A robot process's statuses of a step: at the decimation, each live robot's status
-        to its own topic (robots' broadcasts are what anyone may publish: check them)."""
-        if self.closed or step_of(data) % self.status_every:
+        """A robot process's statuses of a step: at the decimation, each live robot's row to
+        its own topic as its RobotStatus (robots' broadcasts are what anyone may publish:
+        check them)."""
+        step = step_of(data)
+        if self.closed or step % self.status_every:
             return
         from rclpy.serialization import deserialize_message, serialize_message
 
         try:
-            msg = deserialize_message(data, self.statuses_cls)
+            rows = status_rows.table_of(deserialize_message(data, self.statuses_cls).statuses)
+            problem = rows_problem(rows, self.roster, step)
+        except MalformedRows as error:
+            problem = str(error)
         except Exception:  # noqa: BLE001 - malformed CDR
-            self.rejected.drop(graph.STATUSES, "malformed CDR")
+            problem = "malformed CDR"
+        if problem is not None:
+            self.rejected.drop(graph.STATUSES, problem)
             return
-        for status in msg.statuses:
-            if not status.live:
-                continue  # a robot out of the arena broadcasts nothing
-            problem = status_problem(status, self.roster)
-            if problem is None and status.step != msg.step:
-                problem = f"status of step {status.step} in the statuses of step {msg.step}"
-            if problem is not None:
-                self.rejected.drop(graph.STATUSES, problem)
-                continue
-            self._write(graph.status_topic(int(status.robot_id)), int(status.step), serialize_message(status), True)
+        for row in np.flatnonzero(rows.live).tolist():  # a robot out of the arena broadcasts nothing
+            robot = int(rows.robot_id[row])
+            self._write(graph.status_topic(robot), step, serialize_message(status_rows.status_message(rows, row, step)),
+                        True)
 
     def _on_finished(self, msg: Any) -> None:
         self.final_step = int(msg.step)

@@ -43,6 +43,17 @@ class Packets:
     def __len__(self) -> int:
         return int(self.sender.shape[0])
 
+    def rows(self, start: int, stop: int | None = None) -> Packets:
+        """Rows ``start`` to ``stop`` (default: row ``start`` alone), as views."""
+        end = start + 1 if stop is None else stop
+        return Packets(sender=self.sender[start:end], task=self.task[start:end], state=self.state[start:end],
+                       work=self.work[start:end], heard=self.heard[start:end], data=self.data[start:end])
+
+    def rows_at(self, index: np.ndarray) -> Packets:
+        """Rows ``index``, in that order (copies)."""
+        return Packets(sender=self.sender[index], task=self.task[index], state=self.state[index],
+                       work=self.work[index], heard=self.heard[index], data=self.data[index])
+
 
 @dataclass
 class Inbox:
@@ -101,6 +112,12 @@ class Decision:
     go_home: np.ndarray  # bool [B], walk to the dump area (CAITA: to report)
     report: np.ndarray  # bool [B], CAITA: send a report to the nest now
     demand_belief: np.ndarray  # float64 [B, 3], NaN where the allocator has no belief
+
+    def rows(self, index: np.ndarray) -> Decision:
+        """The decisions of rows ``index``, in that order."""
+        return Decision(task=self.task[index], state=self.state[index], potential=self.potential[index],
+                        go_home=self.go_home[index], report=self.report[index],
+                        demand_belief=self.demand_belief[index])
 
 
 @dataclass(frozen=True)

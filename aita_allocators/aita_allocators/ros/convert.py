@@ -2,7 +2,7 @@
 
 The core works on batches; a ROS robot node is a batch of one, reading its own row of the
 world's sensing and of the radio's delivery. These functions keep the two engines' data
-identical: what a robot broadcasts in-process is exactly what its ``RobotStatus`` carries.
+identical (the statuses' rows are :mod:`aita_allocators.ros.status_rows`).
 """
 from __future__ import annotations
 
@@ -14,10 +14,8 @@ import numpy as np
 
 from aita_allocators.algorithms.information_centre import Reports
 from aita_allocators.core.interface import Decision, Inbox, NestReply, Observation, Packets
-from aita_msgs.msg import RobotStatus, WorldSensing
+from aita_msgs.msg import WorldSensing
 from aita_msgs.srv import Report
-
-DATA_SLOTS = 4  # RobotStatus.allocator_data is float64[4]
 
 
 def sequence(code: str, values: np.ndarray, dtype: type) -> array.array:
@@ -49,54 +47,13 @@ def sensed(msg: WorldSensing, robot: int) -> Sensed:
                   work=np.asarray(msg.work_done[3 * robot:3 * robot + 3], np.uint32), nest_down=bool(msg.nest_down))
 
 
-def status(step: int, row: int, packets: Packets, decision: Decision, pose: np.ndarray, carrying: bool,
-           work: np.ndarray, robot: int, live: bool = True) -> RobotStatus:
-    """Robot ``robot``'s one message of a step: its assignment (row ``row`` of the decision)
-    and its broadcast (row ``row`` of the packets: status, belief and gossip table)."""
-    msg = RobotStatus(step=step, robot_id=robot, live=live, task=int(decision.task[row]),
-                      state=int(decision.state[row]), go_home=bool(decision.go_home[row]), carrying=bool(carrying))
-    msg.pose.x, msg.pose.y = float(pose[0]), float(pose[1])
-    msg.pose.theta = float(pose[2]) if pose.shape[0] > 2 else 0.0
-    msg.work_done = np.asarray(work, np.uint32)
-    # NaN says "this allocator holds no belief" (RND, CAITA robots).
-    msg.demand_belief = np.asarray(decision.demand_belief[row], np.float64)
-    if len(packets):
-        known = np.flatnonzero(packets.heard[row] >= 0)
-        msg.known_ids = sequence("H", known, np.uint16)
-        msg.known_tasks = sequence("b", packets.task[row, known], np.int8)
-        msg.known_states = sequence("B", packets.state[row, known], np.uint8)
-        msg.known_work = sequence("I", packets.work[row, known].ravel(), np.uint32)
-        msg.known_heard_step = sequence("I", packets.heard[row, known], np.uint32)
-        data = np.zeros(DATA_SLOTS)
-        data[: packets.data.shape[1]] = packets.data[row]
-        msg.allocator_data = data
-    return msg
-
-
-def packets_from_statuses(statuses: list[RobotStatus], roster: int, data_width: int) -> Packets:
-    """The inverse of :func:`status`: rebuild broadcast rows (ROS nodes receive messages)."""
-    p = len(statuses)
-    packets = Packets(sender=np.zeros(p, np.int64), task=np.full((p, roster), -1, np.int8),
-                      state=np.zeros((p, roster), np.int8), work=np.zeros((p, roster, 3), np.uint32),
-                      heard=np.full((p, roster), -1, np.int64), data=np.zeros((p, data_width)))
-    for row, msg in enumerate(statuses):
-        packets.sender[row] = msg.robot_id
-        ids = np.asarray(msg.known_ids, np.int64)
-        packets.task[row, ids] = np.asarray(msg.known_tasks, np.int8)
-        packets.state[row, ids] = np.asarray(msg.known_states, np.int8)
-        packets.work[row, ids] = np.asarray(msg.known_work, np.uint32).reshape(-1, 3)
-        packets.heard[row, ids] = np.asarray(msg.known_heard_step, np.int64)
-        if data_width:
-            packets.data[row] = np.asarray(msg.allocator_data, np.float64)[:data_width]
-    return packets
-
-
-def observation(seen: Sensed, packet: RobotStatus | None, reply: Report.Response | None, roster: int,
+def observation(seen: Sensed, packet: Packets | None, reply: Report.Response | None, roster: int,
                 data_width: int) -> Observation:
-    """One robot's observation of a step, as a batch of one."""
+    """One robot's observation of a step, as a batch of one (``packet``: the one broadcast the
+    radio delivered to it, or None)."""
     ids = np.array([seen.robot], np.int64)
     if packet is not None:
-        box = Inbox(packet=np.array([0]), packets=packets_from_statuses([packet], roster, data_width))
+        box = Inbox(packet=np.array([0]), packets=packet)
     else:
         box = Inbox.nothing(1, roster, data_width)
     nest = NestReply.nothing(1)

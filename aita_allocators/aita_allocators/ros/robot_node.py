@@ -18,6 +18,7 @@ nest's sealed reply (:mod:`aita_allocators.ros.pinning`). Run a group:
 from __future__ import annotations
 
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -29,14 +30,15 @@ from aita_allocators import graph
 from aita_allocators.algorithms import create, uses_nest
 from aita_allocators.core.interface import Context, Packets
 from aita_allocators.core.random import CounterRandom
-from aita_allocators.ros import convert, qos
+from aita_allocators.ros import convert, qos, status_rows
 from aita_allocators.ros.convert import Sensed
 from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.seal import Opener, Sealer, load_run_key
+from aita_allocators.ros.status_rows import MalformedRows, StatusTable
 from aita_allocators.ros.validate import Rejections, delivery_problem, sensing_problem
 from aita_allocators.run_config import RunConfig, run_config_from_mapping
-from aita_msgs.msg import RadioDelivery, RobotStatus, RobotStatuses, WorldSensing
+from aita_msgs.msg import RadioDelivery, RobotStatuses, WorldSensing
 from aita_msgs.srv import Report
 
 
@@ -48,6 +50,7 @@ class RobotNode(Node):
         self.declare_parameter("robot_id", robot)
         self.declare_parameter("config_file", config_file)
         self.robot = int(self.get_parameter("robot_id").value)
+        self.ids = np.array([self.robot], np.int64)
         self.roster = exp.run.robots
         context = Context(roster=self.roster, demand=exp.demand, gone_after=exp.run.gone_after,
                           rng=CounterRandom(exp.run.seed))
@@ -55,7 +58,7 @@ class RobotNode(Node):
         self.state = self.allocator.initial_state(np.array([self.robot], np.int64))
         self.talks = self.allocator.broadcasts
         self.sensing: dict[int, Sensed] = {}
-        self.inbox: dict[int, RobotStatus | None] = {}
+        self.inbox: dict[int, Packets | None] = {}
         self.reply: Report.Response | None = None
         self.busy_step: int | None = None
         self.pending_calls: list[Any] = []
@@ -86,7 +89,7 @@ class RobotNode(Node):
         self._bound(self.sensing, graph.SENSING)
         self.try_step()
 
-    def take_packet(self, step: int, packet: RobotStatus | None) -> None:
+    def take_packet(self, step: int, packet: Packets | None) -> None:
         """The broadcast the radio delivered to this robot for ``step`` (None: nothing)."""
         if step <= self.done_step:
             self.rejected.drop(graph.DELIVERY, f"step {step} already done")
@@ -122,8 +125,10 @@ class RobotNode(Node):
         self.reply = None
         self.state, decision = self.allocator.step(self.state, obs)
         packets = self.allocator.packets(self.state) if self.talks and seen.live else None
-        status = convert.status(step, 0, packets if packets is not None else _NO_PACKETS, decision,
-                                np.asarray(seen.pose), seen.carrying, seen.work, self.robot, seen.live)
+        status = Answer(step, status_rows.table(self.ids, np.array([seen.live]), decision,
+                                                packets if packets is not None else _NO_PACKETS,
+                                                np.asarray(seen.pose)[None, :], np.array([seen.carrying]),
+                                                seen.work[None, :]))
         if self.report_client is not None and seen.live and bool(decision.report[0]) and not seen.nest_down:
             self.busy_step = step
             request = convert.report_request(step, self.robot, decision, seen)
@@ -137,7 +142,7 @@ class RobotNode(Node):
             return
         self._publish(status)
 
-    def _call(self, request: Report.Request, status: RobotStatus) -> None:
+    def _call(self, request: Report.Request, status: Answer) -> None:
         if self.busy_step != status.step:
             return
         assert self.report_client is not None
@@ -145,7 +150,7 @@ class RobotNode(Node):
         future.add_done_callback(lambda f: self._on_reply(f, request, status))
         self.pending_calls.append(future)
 
-    def _on_reply(self, future: Any, request: Report.Request, status: RobotStatus) -> None:
+    def _on_reply(self, future: Any, request: Report.Request, status: Answer) -> None:
         if self.busy_step != status.step or future.cancelled():
             return  # answered already (the reply raced the timeout, or an earlier ask)
         reply = future.result()
@@ -158,7 +163,7 @@ class RobotNode(Node):
         self._report_done(reply)
         self._publish(status)
 
-    def _reply_timed_out(self, status: RobotStatus) -> None:
+    def _reply_timed_out(self, status: Answer) -> None:
         if self.busy_step != status.step:
             return
         self.rejected.drop(graph.REPORT_SERVICE, "no reply within ros.report_timeout_s: the report counts as lost")
@@ -175,7 +180,7 @@ class RobotNode(Node):
         self.reply = reply
         self.busy_step = None
 
-    def _publish(self, status: RobotStatus) -> None:
+    def _publish(self, status: Answer) -> None:
         self.answer(status)
         self.try_step()
 
@@ -193,7 +198,7 @@ class RobotGroup:
         self.host = host
         host.group = self  # the group lives as long as its host node
         self.robots = [node.robot for node in self.nodes]
-        self.pending: dict[int, dict[int, RobotStatus]] = {}
+        self.pending: dict[int, dict[int, StatusTable]] = {}
         self.status_pub: Any = None
         self.talks = host.talks
         self.rejected = Rejections(host.get_logger())
@@ -222,11 +227,11 @@ class RobotGroup:
             for node in self.nodes:
                 node.try_step()
 
-    def _answer(self, status: RobotStatus) -> None:
+    def _answer(self, status: Answer) -> None:
         """Collect a node's status; send the step's statuses once every node has answered
         (a step some node skipped, being late, goes out as it is when a newer one starts)."""
-        step = int(status.step)
-        self.pending.setdefault(step, {})[int(status.robot_id)] = status
+        step = status.step
+        self.pending.setdefault(step, {})[int(status.row.robot_id[0])] = status.row
         for old in sorted(k for k in self.pending if k < step):
             self._send(old)
         if len(self.pending[step]) == len(self.nodes):
@@ -234,7 +239,8 @@ class RobotGroup:
 
     def _send(self, step: int) -> None:
         statuses = self.pending.pop(step)
-        self.status_pub.publish(RobotStatuses(step=step, statuses=[statuses[r] for r in self.robots if r in statuses]))
+        rows = status_rows.concat([statuses[r] for r in self.robots if r in statuses])
+        self.status_pub.publish(RobotStatuses(step=step, statuses=status_rows.rows_message(rows)))
 
     def _on_sensing(self, msg: WorldSensing) -> None:
         problem = sensing_problem(msg, self.roster)
@@ -245,13 +251,29 @@ class RobotGroup:
             node.take_sensing(convert.sensed(msg, node.robot))
 
     def _on_delivery(self, msg: RadioDelivery) -> None:
-        problem = delivery_problem(msg, self.roster)
+        try:
+            rows = status_rows.table_of(msg.statuses)
+        except MalformedRows as error:
+            self.rejected.drop(graph.DELIVERY, str(error))
+            return
+        packet = np.asarray(msg.packet, np.int64)
+        # The broadcasts were sent at the step before the delivery's.
+        problem = delivery_problem(packet, rows, self.roster, int(msg.step) - 1)
         if problem is not None:
             self.rejected.drop(graph.DELIVERY, problem)
             return
+        packets = status_rows.packets_of(rows, self.roster, self.host.allocator.data_width)
         for node in self.nodes:
-            row = int(msg.packet[node.robot])
-            node.take_packet(int(msg.step), msg.statuses[row] if row >= 0 else None)
+            row = int(packet[node.robot])
+            node.take_packet(int(msg.step), packets.rows(row) if row >= 0 else None)
+
+
+@dataclass(frozen=True)
+class Answer:
+    """A node's answer to a step: its row of the statuses its group sends."""
+
+    step: int
+    row: StatusTable
 
 
 # A batch of one that broadcasts nothing (allocators that do not talk, robots not live).

@@ -9,7 +9,10 @@ import math
 from collections import Counter
 from typing import Any
 
+import numpy as np
+
 from aita_allocators.core.vocabulary import N_STATES, N_TASKS, NO_TASK
+from aita_allocators.ros.status_rows import StatusTable
 
 
 def _task_ok(task: int) -> bool:
@@ -18,46 +21,6 @@ def _task_ok(task: int) -> bool:
 
 def _state_ok(state: int) -> bool:
     return 0 <= int(state) < N_STATES
-
-
-def _finite(*values: float) -> bool:
-    return all(math.isfinite(float(v)) for v in values)
-
-
-def status_problem(msg: Any, roster: int, step: int | None = None) -> str | None:
-    """A RobotStatus (broadcast): ids in the roster, task/state in range, finite pose,
-    consistent gossip arrays, the expected step."""
-    if not 0 <= msg.robot_id < roster:
-        return f"robot_id {msg.robot_id} not in the roster"
-    if step is not None and msg.step != step:
-        return f"step {msg.step}, expected {step}"
-    if not _task_ok(msg.task) or not _state_ok(msg.state):
-        return "task or state out of range"
-    if not _finite(msg.pose.x, msg.pose.y, msg.pose.theta):
-        return "pose not finite"
-    n = len(msg.known_ids)
-    if not (len(msg.known_tasks) == len(msg.known_states) == len(msg.known_heard_step) == n
-            and len(msg.known_work) == 3 * n):
-        return "gossip arrays of different lengths"
-    if n and (max(msg.known_ids) >= roster or len(set(msg.known_ids)) != n):
-        return "gossip names robots outside the roster, or twice"
-    if n and (min(msg.known_tasks) < NO_TASK or max(msg.known_tasks) >= N_TASKS or max(msg.known_states) >= N_STATES):
-        return "gossip task or state out of range"
-    if n and max(msg.known_heard_step) > msg.step:
-        return "gossip heard in the future"
-    return None
-
-
-def assignment_problem(msg: Any, roster: int, step: int) -> str | None:
-    """The assignment a RobotStatus carries, for the world: the robot exists, the step is the
-    current one, task and state in range."""
-    if not 0 <= msg.robot_id < roster:
-        return f"robot_id {msg.robot_id} not in the roster"
-    if msg.step != step:
-        return f"step {msg.step}, expected {step}"
-    if not _task_ok(msg.task) or not _state_ok(msg.state):
-        return "task or state out of range"
-    return None
 
 
 def report_problem(request: Any, roster: int, latest_step: int, potential_max: int = 3) -> str | None:
@@ -80,28 +43,46 @@ def sensing_problem(msg: Any, roster: int) -> str | None:
     rows = (msg.live, msg.carrying, msg.area, msg.x, msg.y, msg.theta)
     if any(len(r) != roster for r in rows) or len(msg.work_done) != 3 * roster:
         return "arrays of the wrong length for the roster"
-    if not all(math.isfinite(v) for r in (msg.x, msg.y, msg.theta) for v in r):
+    if not all(np.isfinite(np.asarray(r, np.float64)).all() for r in (msg.x, msg.y, msg.theta)):
         return "pose not finite"
     if roster and max(msg.area) > 3:
         return "area code out of range"
     return None
 
 
-def delivery_problem(msg: Any, roster: int) -> str | None:
-    """The radio's delivery of a step: one entry per receiver pointing at a delivered
-    broadcast (or -1), each broadcast valid and from a different sender."""
-    if len(msg.packet) != roster:
-        return "packet array of the wrong length for the roster"
-    count = len(msg.statuses)
-    if any(not -1 <= int(p) < count for p in msg.packet):
-        return "packet index outside the delivered broadcasts"
-    if len({int(s.robot_id) for s in msg.statuses}) != count:
-        return "a sender delivered twice"
-    for status in msg.statuses:
-        problem = status_problem(status, roster)
-        if problem is not None:
-            return f"broadcast of robot {status.robot_id}: {problem}"
+def rows_problem(rows: StatusTable, roster: int, step: int) -> str | None:
+    """Rows as broadcasts of ``step``: robots of the roster, each once; task and state in
+    range; finite poses; gossip naming robots of the roster, each once per row, with tasks
+    and states in range, heard no later than ``step``. None when acceptable."""
+    if len(rows) and (rows.robot_id.max() >= roster or np.unique(rows.robot_id).shape[0] != len(rows)):
+        return "robot_id not in the roster, or twice"
+    if ((rows.task < NO_TASK) | (rows.task >= N_TASKS) | (rows.state < 0) | (rows.state >= N_STATES)).any():
+        return "task or state out of range"
+    if not np.isfinite(rows.pose).all():
+        return "pose not finite"
+    if rows.known_ids.shape[0]:
+        if rows.known_ids.max() >= roster:
+            return "gossip names robots outside the roster"
+        pairs = rows.entry_row * roster + rows.known_ids
+        if np.unique(pairs).shape[0] != pairs.shape[0]:
+            return "gossip names a robot twice"
+        if ((rows.known_tasks < NO_TASK) | (rows.known_tasks >= N_TASKS) | (rows.known_states < 0)
+                | (rows.known_states >= N_STATES)).any():
+            return "gossip task or state out of range"
+        if rows.known_heard_step.max() > step:
+            return "gossip heard in the future"
     return None
+
+
+def delivery_problem(packet: np.ndarray, rows: StatusTable, roster: int, sent_at: int) -> str | None:
+    """The radio's delivery: one entry per receiver pointing at a delivered broadcast (or -1),
+    the broadcasts valid rows of step ``sent_at``, each from a different sender."""
+    if packet.shape[0] != roster:
+        return "packet array of the wrong length for the roster"
+    if packet.shape[0] and (packet.min() < -1 or packet.max() >= len(rows)):
+        return "packet index outside the delivered broadcasts"
+    problem = rows_problem(rows, roster, sent_at)
+    return None if problem is None else f"broadcasts: {problem}"
 
 
 _ROBOT_ARRAYS = ("robot_x", "robot_y", "robot_theta", "robot_task", "robot_state", "robot_carrying", "robot_active",

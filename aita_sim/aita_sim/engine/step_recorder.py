@@ -9,7 +9,7 @@ from rclpy.serialization import serialize_message
 from aita_allocators import graph as topics
 from aita_allocators.algorithms import uses_nest
 from aita_allocators.core.interface import Decision, Packets
-from aita_allocators.ros import convert
+from aita_allocators.ros import status_rows
 from aita_sim.config import Experiment
 from aita_sim.radio import RadioCounts
 from aita_sim.recording import messages
@@ -61,11 +61,14 @@ class StepRecorder:
         if step % self.exp.record.status_every:
             return
         s = world.state
-        for robot in np.flatnonzero(talking):
-            pose = np.array([s.pos[robot, 0], s.pos[robot, 1], s.heading[robot]])
-            msg = convert.status(step, int(robot), packets, decision, pose, bool(s.carrying[robot] >= 0),
-                                  s.work[robot], int(robot))
-            self._write(topics.status_topic(int(robot)), step, msg)
+        robots = np.flatnonzero(talking)
+        # The same rows the ROS robot processes send, one RobotStatus each, as the ROS recorder writes them.
+        rows = status_rows.table(robots, np.ones(robots.shape[0], bool), decision.rows(robots),
+                                 packets.rows_at(robots) if len(packets) else packets,
+                                 np.stack([s.pos[robots, 0], s.pos[robots, 1], s.heading[robots]], axis=1),
+                                 s.carrying[robots] >= 0, s.work[robots])
+        for row, robot in enumerate(robots.tolist()):
+            self._write(topics.status_topic(robot), step, status_rows.status_message(rows, row, step))
 
     def nest(self, step: int, demand: np.ndarray, supply: np.ndarray) -> None:
         """The nest's view (CAITA), at the status decimation."""

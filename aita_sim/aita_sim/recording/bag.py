@@ -22,7 +22,7 @@ BAG_FORMAT = "4"
 BAG_FORMAT_KEY = "aita_bag_format"
 ROS_DISTRO = "jazzy"
 
-MSG_NAMES = ("Assignment", "RobotStatus", "RobotStatuses", "WorldSensing", "RadioDelivery", "RadioStats",
+MSG_NAMES = ("Assignment", "RobotStatus", "StatusRows", "RobotStatuses", "WorldSensing", "RadioDelivery", "RadioStats",
              "DemandSupply", "WorldSnapshot", "WorldStep", "NestReady")
 
 

@@ -1,7 +1,7 @@
 """``radio``: the noise/range filter between the robots' broadcasts and what each receives.
 
-It hears each robot's status once per step (N messages, not N squared), and when it has the
-step's broadcasts of every live robot it runs the same :class:`~aita_sim.radio.Medium` as
+It hears each robot process's statuses once per step (rows of a table, not N messages), and
+when it has the step's broadcasts of every live robot it runs the same :class:`~aita_sim.radio.Medium` as
 the in-process engine (loss, range from the world's true positions, one packet per
 receiver) and publishes one RadioDelivery for the whole swarm (per receiver the index of the
 broadcast it kept, or -1; each delivered broadcast once), plus the step's counts on
@@ -18,13 +18,14 @@ from rclpy.node import Node
 
 from aita_allocators import graph
 from aita_allocators.core.random import CounterRandom
-from aita_allocators.ros import qos
+from aita_allocators.ros import qos, status_rows
 from aita_allocators.ros.convert import sequence
 from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.seal import load_run_key
-from aita_allocators.ros.validate import Rejections, sensing_problem, status_problem
-from aita_msgs.msg import RadioDelivery, RadioStats, RobotStatus, RobotStatuses, WorldSensing
+from aita_allocators.ros.status_rows import MalformedRows, StatusTable
+from aita_allocators.ros.validate import Rejections, rows_problem, sensing_problem
+from aita_msgs.msg import RadioDelivery, RadioStats, RobotStatuses, WorldSensing
 from aita_sim.radio import Medium
 from aita_sim.recording import messages
 from aita_sim.ros.layout import robot_processes
@@ -41,7 +42,9 @@ class RadioNode(Node):
         self.n = exp.run.robots
         self.medium = Medium(exp.radio, CounterRandom(exp.run.seed))
         self.steps: dict[int, WorldSensing] = {}
-        self.statuses: dict[int, dict[int, RobotStatus]] = {}
+        # Per step: the live robots' rows heard so far, and who they are.
+        self.statuses: dict[int, list[StatusTable]] = {}
+        self.heard: dict[int, set[int]] = {}
         self.key = load_run_key(config_file)
         self.rejected = Rejections(self.get_logger())
         self.delivery_pub = SealedPublisher(self, RadioDelivery, graph.DELIVERY, qos.LOCKSTEP, self.key)
@@ -82,51 +85,57 @@ class RadioNode(Node):
         self._try(int(msg.step))
 
     def _on_statuses(self, msg: RobotStatuses) -> None:
-        for status in msg.statuses:
-            self._on_status(status)
-        self._try(int(msg.step))
-
-    def _on_status(self, msg: RobotStatus) -> None:
-        if not msg.live:
-            return  # a robot out of the arena answers the world, but does not broadcast
-        problem = status_problem(msg, self.n)
-        if problem is None and msg.step <= self.delivered_up_to:
-            problem = f"step {msg.step} already delivered"
+        step = int(msg.step)
+        try:
+            rows = status_rows.table_of(msg.statuses)
+            problem = rows_problem(rows, self.n, step)
+        except MalformedRows as error:
+            problem = str(error)
+        if problem is None and step <= self.delivered_up_to:
+            problem = f"step {step} already delivered"
         if problem is not None:
             self.rejected.drop(graph.STATUSES, problem)
             return
-        step = int(msg.step)
-        self.statuses.setdefault(step, {})[int(msg.robot_id)] = msg
-        self.first_seen.setdefault(step, time.perf_counter())
+        # A robot out of the arena answers the world, but does not broadcast.
+        rows = status_rows.take(rows, np.flatnonzero(rows.live))
+        if len(rows):
+            self.statuses.setdefault(step, []).append(rows)
+            self.heard.setdefault(step, set()).update(rows.robot_id.tolist())
+            self.first_seen.setdefault(step, time.perf_counter())
+        self._try(step)
 
     def _try(self, step: int) -> None:
         world = self.steps.get(step)
         if world is None:
             return
-        live = np.asarray(world.live, bool)
-        heard = self.statuses.get(step, {})
-        if all(int(i) in heard for i in np.flatnonzero(live)):
+        heard = self.heard.get(step, set())
+        if all(int(i) in heard for i in np.flatnonzero(np.asarray(world.live, bool))):
             self._deliver(step)
 
     def _deliver(self, step: int, timed_out: bool = False) -> None:
         world = self.steps.pop(step)
         self.delivered_up_to = max(self.delivered_up_to, step)
-        heard = self.statuses.pop(step, {})
+        heard = self.heard.pop(step, set())
+        rows = status_rows.concat(self.statuses.pop(step, []))
         self.first_seen.pop(step, None)
         live = np.asarray(world.live, bool)
-        senders = np.array(sorted(i for i in heard if live[i]), np.int64)
+        # One row per sender, in robot order (a status sent twice counts once).
+        _, first = np.unique(rows.robot_id, return_index=True)
+        rows = status_rows.take(rows, first)
+        rows = status_rows.take(rows, np.flatnonzero(live[rows.robot_id]))
+        senders = rows.robot_id
         positions = np.stack([np.asarray(world.x), np.asarray(world.y)], axis=1)
         listening = live.copy()
         if timed_out:
             listening[[i for i in np.flatnonzero(live) if i not in heard]] = False
         delivery = self.medium.broadcast(step, senders, positions, listening)
         # Each delivered broadcast once; every receiver points at the one it kept.
-        kept = sorted({int(r) for r in delivery.packet if r >= 0})
+        kept = np.array(sorted({int(r) for r in delivery.packet if r >= 0}), np.int64)
         # index[row] = position of sender row ``row`` in the message; the extra last slot stays
         # -1, so the receivers that got nothing (row -1) map to -1.
         index = np.full(senders.shape[0] + 1, -1, np.int16)
         index[kept] = np.arange(len(kept), dtype=np.int16)
-        out = RadioDelivery(step=step + 1, statuses=[heard[int(senders[r])] for r in kept])
+        out = RadioDelivery(step=step + 1, statuses=status_rows.rows_message(status_rows.take(rows, kept)))
         out.packet = sequence("h", index[np.asarray(delivery.packet, np.int64)], np.int16)
         self.delivery_pub.publish(out)
         self.stats_pub.publish(messages.radio_stats(step, delivery.counts))

@@ -37,12 +37,13 @@ from visualization_msgs.msg import MarkerArray
 from aita_allocators import graph
 from aita_allocators.algorithms import available, uses_nest
 from aita_allocators.core.random import CounterRandom
-from aita_allocators.ros import qos
+from aita_allocators.ros import qos, status_rows
 from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.seal import load_run_key
-from aita_allocators.ros.validate import Rejections, status_problem
-from aita_msgs.msg import DemandSupply, NestReady, RobotStatus, RobotStatuses, WorldSensing, WorldSnapshot, WorldStep
+from aita_allocators.ros.status_rows import MalformedRows
+from aita_allocators.ros.validate import Rejections, rows_problem
+from aita_msgs.msg import DemandSupply, NestReady, RobotStatuses, WorldSensing, WorldSnapshot, WorldStep
 from aita_sim.recording import messages
 from aita_sim.ros import control
 from aita_sim.ros.layout import robot_processes
@@ -79,7 +80,8 @@ class WorldNode(Node):
         self.markers_pub = self.create_publisher(MarkerArray, graph.MARKERS, qos.VIEWER)
         subscribe_sealed(self, RobotStatuses, graph.STATUSES, self._on_statuses, qos.LOCKSTEP, key, self.rejected)
         self.groups = len(robot_processes(exp))
-        self.answers: dict[int, RobotStatus] = {}
+        # Per robot that answered this step: its task, state and go_home.
+        self.answers: dict[int, tuple[int, int, bool]] = {}
         self.responsive = np.ones(self.n, bool)
         self.last = {"task": self.world.state.task.copy(), "state": self.world.state.state.copy(),
                      "go_home": np.zeros(self.n, bool)}
@@ -212,25 +214,26 @@ class WorldNode(Node):
     def _on_statuses(self, msg: RobotStatuses) -> None:
         if not self.started or self.finished:
             return
-        if msg.step != self.world.state.step:
+        step = self.world.state.step
+        if msg.step != step:
             return  # a late duplicate (a resent step answered twice), not news
-        for status in msg.statuses:
-            self._on_status(status)
-
-    def _on_status(self, msg: RobotStatus) -> None:
-        # The whole status is checked (not only the assignment it carries): a malformed
+        # The whole rows are checked (not only the assignments they carry): a malformed
         # broadcast is no answer.
-        problem = status_problem(msg, self.n, self.world.state.step)
+        try:
+            rows = status_rows.table_of(msg.statuses)
+            problem = rows_problem(rows, self.n, step)
+        except MalformedRows as error:
+            problem = str(error)
         if problem is not None:
             self.rejected.drop(graph.STATUSES, problem)
             return
-        robot = int(msg.robot_id)
-        if not self.responsive[robot] and not self._broken_down()[robot]:
-            # A robot marked unresponsive answered this step in time: it was late, not dead.
-            self.responsive[robot] = True
-            self.world.state.failed[robot] = False
-            self.get_logger().warn(f"step {self.world.state.step}: robot {robot} answered again, readmitted")
-        self.answers[robot] = msg
+        for i, robot in enumerate(rows.robot_id.tolist()):
+            if not self.responsive[robot] and not self._broken_down()[robot]:
+                # A robot marked unresponsive answered this step in time: it was late, not dead.
+                self.responsive[robot] = True
+                self.world.state.failed[robot] = False
+                self.get_logger().warn(f"step {step}: robot {robot} answered again, readmitted")
+            self.answers[robot] = (int(rows.task[i]), int(rows.state[i]), bool(rows.go_home[i]))
         if all(i in self.answers for i in np.flatnonzero(self._expected())):
             self._advance()
 
@@ -248,8 +251,8 @@ class WorldNode(Node):
         return self.responsive & ~self.world.state.failed
 
     def _advance(self) -> None:
-        for i, a in self.answers.items():
-            self.last["task"][i], self.last["state"][i], self.last["go_home"][i] = a.task, a.state, a.go_home
+        for i, (task, state, go_home) in self.answers.items():
+            self.last["task"][i], self.last["state"][i], self.last["go_home"][i] = task, state, go_home
         failed_before = self.world.state.failed.copy()
         self.world.step(self.last["task"], self.last["state"], self.last["go_home"])
         broken = np.flatnonzero(self.world.state.failed & ~failed_before)

@@ -25,7 +25,7 @@ def sealed_types() -> list[type]:
 
 
 def statuses(step: int = 3) -> bytes:
-    return serialize_message(msgs.RobotStatuses(step=step, statuses=[msgs.RobotStatus(step=step, robot_id=1)]))
+    return serialize_message(msgs.RobotStatuses(step=step, statuses=msgs.StatusRows(robot_id=[1], task=[2])))
 
 
 def test_every_message_of_the_data_plane_is_sealed() -> None:

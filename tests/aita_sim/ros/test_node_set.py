@@ -250,11 +250,13 @@ class Forger:
     def forge_once(self) -> None:
         """One round of forgeries for the current step."""
         m, g, k, n = self.m, self.graph, self.step, self.n
-        status = m.RobotStatus(step=k, robot_id=3, live=True, task=2, state=4)
-        self.pubs[g.STATUSES].publish(m.RobotStatuses(step=k, statuses=[status]))
+        status = m.StatusRows(robot_id=[3], live=[True], task=[2], state=[4], go_home=[False], x=[1.0], y=[1.0],
+                              theta=[0.0], carrying=[False], work_done=[0] * 3, demand_belief=[0.0] * 3,
+                              allocator_data=[0.0] * 4, known_count=[0])
+        self.pubs[g.STATUSES].publish(m.RobotStatuses(step=k, statuses=status))
         self.pubs[g.SENSING].publish(m.WorldSensing(step=k, live=[True] * n, carrying=[False] * n, area=[0] * n,
                                                     x=[1.0] * n, y=[1.0] * n, theta=[0.0] * n, work_done=[0] * 3 * n))
-        self.pubs[g.DELIVERY].publish(m.RadioDelivery(step=k + 1, packet=[0] + [-1] * (n - 1), statuses=[status]))
+        self.pubs[g.DELIVERY].publish(m.RadioDelivery(step=k + 1, packet=[0] + [-1] * (n - 1), statuses=status))
         self.pubs[g.SNAPSHOT].publish(m.WorldSnapshot(step=k, robot_x=[0.0] * n, robot_y=[0.0] * n,
                                                       robot_theta=[0.0] * n, robot_task=[2] * n, robot_state=[4] * n,
                                                       robot_carrying=[False] * n, robot_active=[True] * n,

@@ -1,0 +1,221 @@
+"""Robot statuses as a table: many robots' statuses of a step in one ``StatusRows`` message.
+
+A robot process sends its robots' rows of a step together (``RobotStatuses``), the radio
+delivers the broadcasts it kept as rows (``RadioDelivery``), the recorder turns each row into
+that robot's ``RobotStatus`` for the bag. Flat arrays cross the process boundary in a few
+copies where one nested message per robot cost ~40 us each to build and as much to read.
+
+:class:`StatusTable` is the rows as numpy arrays; :func:`table` builds rows from a batch's
+decision and broadcasts, :func:`rows_message` / :func:`table_of` convert to and from the
+message, :func:`packets_of` rebuilds the allocators' :class:`Packets`, :func:`status_message`
+makes one row the bag's ``RobotStatus``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from aita_allocators.core.interface import Decision, Packets
+from aita_allocators.core.vocabulary import N_TASKS
+from aita_allocators.ros.convert import sequence
+from aita_msgs.msg import RobotStatus, StatusRows
+
+DATA_SLOTS = 4  # RobotStatus.allocator_data is float64[4]
+
+
+class MalformedRows(ValueError):
+    """A StatusRows message whose arrays do not form a table (forged or corrupt)."""
+
+
+@dataclass
+class StatusTable:
+    """Rows of robot statuses (row ``i`` is robot ``robot_id[i]``) and their gossip entries
+    (row ``i``'s are ``offsets[i]:offsets[i + 1]`` of the ``known_*`` arrays)."""
+
+    robot_id: np.ndarray  # int64 [R]
+    live: np.ndarray  # bool [R]
+    task: np.ndarray  # int8 [R]
+    state: np.ndarray  # int8 [R]
+    go_home: np.ndarray  # bool [R]
+    pose: np.ndarray  # float64 [R, 3]: x, y, theta
+    carrying: np.ndarray  # bool [R]
+    work_done: np.ndarray  # uint32 [R, 3]
+    demand_belief: np.ndarray  # float64 [R, 3], NaN: no belief
+    allocator_data: np.ndarray  # float64 [R, DATA_SLOTS]
+    known_count: np.ndarray  # int64 [R]
+    known_ids: np.ndarray  # int64 [K]
+    known_tasks: np.ndarray  # int8 [K]
+    known_states: np.ndarray  # int8 [K]
+    known_work: np.ndarray  # uint32 [K, 3]
+    known_heard_step: np.ndarray  # int64 [K]
+
+    def __len__(self) -> int:
+        return int(self.robot_id.shape[0])
+
+    @property
+    def offsets(self) -> np.ndarray:
+        """Where each row's gossip entries start, and the end (int64 [R + 1])."""
+        out = np.zeros(len(self) + 1, np.int64)
+        np.cumsum(self.known_count, out=out[1:])
+        return out
+
+    @property
+    def entry_row(self) -> np.ndarray:
+        """The row each gossip entry belongs to (int64 [K])."""
+        return np.repeat(np.arange(len(self)), self.known_count)
+
+
+def table(robots: np.ndarray, live: np.ndarray, decision: Decision, packets: Packets, pose: np.ndarray,
+          carrying: np.ndarray, work: np.ndarray) -> StatusTable:
+    """The rows of a batch: robot ``robots[i]``'s assignment is row ``i`` of ``decision``, its
+    broadcast row ``i`` of ``packets`` (empty packets: the allocator broadcasts nothing)."""
+    r = robots.shape[0]
+    data = np.zeros((r, DATA_SLOTS))
+    if len(packets):
+        known = packets.heard >= 0
+        count = known.sum(axis=1).astype(np.int64)
+        ids = np.nonzero(known)[1].astype(np.int64)
+        tasks, states = packets.task[known], packets.state[known]
+        known_work, heard = packets.work[known], packets.heard[known]
+        data[:, :packets.data.shape[1]] = packets.data
+    else:
+        count = np.zeros(r, np.int64)
+        ids, heard = np.zeros(0, np.int64), np.zeros(0, np.int64)
+        tasks, states = np.zeros(0, np.int8), np.zeros(0, np.int8)
+        known_work = np.zeros((0, N_TASKS), np.uint32)
+    poses = np.zeros((r, 3))
+    poses[:, :pose.shape[1]] = pose
+    return StatusTable(robot_id=np.asarray(robots, np.int64), live=np.asarray(live, bool),
+                       task=np.asarray(decision.task, np.int8), state=np.asarray(decision.state, np.int8),
+                       go_home=np.asarray(decision.go_home, bool), pose=poses, carrying=np.asarray(carrying, bool),
+                       work_done=np.asarray(work, np.uint32).reshape(r, N_TASKS),
+                       demand_belief=np.asarray(decision.demand_belief, np.float64).reshape(r, N_TASKS),
+                       allocator_data=data, known_count=count, known_ids=ids, known_tasks=np.asarray(tasks, np.int8),
+                       known_states=np.asarray(states, np.int8),
+                       known_work=np.asarray(known_work, np.uint32).reshape(-1, N_TASKS),
+                       known_heard_step=np.asarray(heard, np.int64))
+
+
+def empty() -> StatusTable:
+    """A table without rows."""
+    none = np.zeros(0, np.int64)
+    return take(StatusTable(robot_id=none, live=none.astype(bool), task=none.astype(np.int8),
+                            state=none.astype(np.int8), go_home=none.astype(bool), pose=np.zeros((0, 3)),
+                            carrying=none.astype(bool), work_done=np.zeros((0, N_TASKS), np.uint32),
+                            demand_belief=np.zeros((0, N_TASKS)), allocator_data=np.zeros((0, DATA_SLOTS)),
+                            known_count=none, known_ids=none, known_tasks=none.astype(np.int8),
+                            known_states=none.astype(np.int8), known_work=np.zeros((0, N_TASKS), np.uint32),
+                            known_heard_step=none), none)
+
+
+def concat(tables: list[StatusTable]) -> StatusTable:
+    """One table of several (rows in the given order)."""
+    if not tables:
+        return empty()
+    if len(tables) == 1:
+        return tables[0]
+    return StatusTable(**{f.name: np.concatenate([getattr(t, f.name) for t in tables])
+                          for f in fields(StatusTable)})
+
+
+def take(rows: StatusTable, index: np.ndarray) -> StatusTable:
+    """Rows ``index`` of a table, in that order, with their gossip entries."""
+    index = np.asarray(index, np.int64)
+    count = rows.known_count[index]
+    starts = rows.offsets[index]
+    # Entry positions: each chosen row's run of entries, back to back.
+    within = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+    entries = np.repeat(starts, count) + within
+    per_row = {f.name: getattr(rows, f.name)[index] for f in fields(StatusTable)
+               if not f.name.startswith("known_") or f.name == "known_count"}
+    per_entry = {f.name: getattr(rows, f.name)[entries] for f in fields(StatusTable)
+                 if f.name.startswith("known_") and f.name != "known_count"}
+    return StatusTable(**per_row, **per_entry)
+
+
+def rows_message(rows: StatusTable) -> StatusRows:
+    """The ``StatusRows`` message of a table."""
+    msg = StatusRows()
+    msg.robot_id = sequence("H", rows.robot_id, np.uint16)
+    msg.live, msg.go_home, msg.carrying = rows.live.tolist(), rows.go_home.tolist(), rows.carrying.tolist()
+    msg.task = sequence("b", rows.task, np.int8)
+    msg.state = sequence("B", rows.state, np.uint8)
+    msg.x, msg.y, msg.theta = (sequence("d", rows.pose[:, k], np.float64) for k in range(3))
+    msg.work_done = sequence("I", rows.work_done, np.uint32)
+    msg.demand_belief = sequence("d", rows.demand_belief, np.float64)
+    msg.allocator_data = sequence("d", rows.allocator_data, np.float64)
+    msg.known_count = sequence("H", rows.known_count, np.uint16)
+    msg.known_ids = sequence("H", rows.known_ids, np.uint16)
+    msg.known_tasks = sequence("b", rows.known_tasks, np.int8)
+    msg.known_states = sequence("B", rows.known_states, np.uint8)
+    msg.known_work = sequence("I", rows.known_work, np.uint32)
+    msg.known_heard_step = sequence("I", rows.known_heard_step, np.uint32)
+    return msg
+
+
+def _array(values: object, dtype: type) -> np.ndarray:
+    return np.asarray(values, dtype)
+
+
+def table_of(msg: StatusRows) -> StatusTable:
+    """The table of a ``StatusRows`` message (raises :class:`MalformedRows` when its arrays'
+    lengths do not agree)."""
+    r = len(msg.robot_id)
+    if any(len(v) != r for v in (msg.live, msg.task, msg.state, msg.go_home, msg.x, msg.y, msg.theta, msg.carrying,
+                                 msg.known_count)):
+        raise MalformedRows("row arrays of different lengths")
+    if len(msg.work_done) != N_TASKS * r or len(msg.demand_belief) != N_TASKS * r \
+            or len(msg.allocator_data) != DATA_SLOTS * r:
+        raise MalformedRows("work, belief or data arrays of the wrong length")
+    count = _array(msg.known_count, np.int64)
+    k = int(count.sum())
+    if any(len(v) != k for v in (msg.known_ids, msg.known_tasks, msg.known_states, msg.known_heard_step)) \
+            or len(msg.known_work) != N_TASKS * k:
+        raise MalformedRows("gossip arrays of different lengths")
+    return StatusTable(robot_id=_array(msg.robot_id, np.int64), live=_array(msg.live, bool),
+                       task=_array(msg.task, np.int8), state=_array(msg.state, np.uint8).astype(np.int8),
+                       go_home=_array(msg.go_home, bool), pose=np.stack([_array(msg.x, np.float64),
+                                                                        _array(msg.y, np.float64),
+                                                                        _array(msg.theta, np.float64)], axis=1),
+                       carrying=_array(msg.carrying, bool),
+                       work_done=_array(msg.work_done, np.uint32).reshape(r, N_TASKS),
+                       demand_belief=_array(msg.demand_belief, np.float64).reshape(r, N_TASKS),
+                       allocator_data=_array(msg.allocator_data, np.float64).reshape(r, DATA_SLOTS),
+                       known_count=count, known_ids=_array(msg.known_ids, np.int64),
+                       known_tasks=_array(msg.known_tasks, np.int8),
+                       known_states=_array(msg.known_states, np.uint8).astype(np.int8),
+                       known_work=_array(msg.known_work, np.uint32).reshape(k, N_TASKS),
+                       known_heard_step=_array(msg.known_heard_step, np.int64))
+
+
+def packets_of(rows: StatusTable, roster: int, data_width: int) -> Packets:
+    """The broadcasts of the rows as the allocators take them (the inverse of :func:`table`)."""
+    p = len(rows)
+    packets = Packets(sender=rows.robot_id.copy(), task=np.full((p, roster), -1, np.int8),
+                      state=np.zeros((p, roster), np.int8), work=np.zeros((p, roster, N_TASKS), np.uint32),
+                      heard=np.full((p, roster), -1, np.int64), data=rows.allocator_data[:, :data_width].copy())
+    where = (rows.entry_row, rows.known_ids)
+    packets.task[where] = rows.known_tasks
+    packets.state[where] = rows.known_states
+    packets.work[where] = rows.known_work
+    packets.heard[where] = rows.known_heard_step
+    return packets
+
+
+def status_message(rows: StatusTable, row: int, step: int) -> RobotStatus:
+    """Row ``row`` as the robot's own ``RobotStatus`` of ``step`` (what the bag keeps)."""
+    lo, hi = int(rows.offsets[row]), int(rows.offsets[row + 1])
+    msg = RobotStatus(step=step, robot_id=int(rows.robot_id[row]), live=bool(rows.live[row]),
+                      task=int(rows.task[row]), state=int(rows.state[row]), go_home=bool(rows.go_home[row]),
+                      carrying=bool(rows.carrying[row]))
+    msg.pose.x, msg.pose.y, msg.pose.theta = (float(v) for v in rows.pose[row])
+    msg.work_done = rows.work_done[row].astype(np.uint32)
+    msg.demand_belief = rows.demand_belief[row].astype(np.float64)
+    msg.allocator_data = rows.allocator_data[row].astype(np.float64)
+    msg.known_ids = sequence("H", rows.known_ids[lo:hi], np.uint16)
+    msg.known_tasks = sequence("b", rows.known_tasks[lo:hi], np.int8)
+    msg.known_states = sequence("B", rows.known_states[lo:hi], np.uint8)
+    msg.known_work = sequence("I", rows.known_work[lo:hi], np.uint32)
+    msg.known_heard_step = sequence("I", rows.known_heard_step[lo:hi], np.uint32)
+    return msg

@@ -1,0 +1,91 @@
+"""Statuses as rows: what a batch broadcasts crosses the message and comes back unchanged."""
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from rclpy.serialization import deserialize_message, serialize_message
+
+from aita_allocators.core.interface import Decision, Packets
+from aita_allocators.ros import status_rows
+from aita_msgs.msg import RobotStatus, RobotStatuses
+
+ROSTER = 12
+
+
+def batch(seed: int, robots: int, width: int) -> tuple[np.ndarray, Decision, Packets]:
+    """A batch's decision and broadcasts with random gossip tables (about half the roster known)."""
+    rng = np.random.default_rng(seed)
+    ids = rng.choice(ROSTER, robots, replace=False)
+    heard = np.where(rng.random((robots, ROSTER)) < 0.5, rng.integers(0, 100, (robots, ROSTER)), -1)
+    packets = Packets(sender=ids.astype(np.int64), task=rng.integers(-1, 3, (robots, ROSTER)).astype(np.int8),
+                      state=rng.integers(0, 5, (robots, ROSTER)).astype(np.int8),
+                      work=rng.integers(0, 1000, (robots, ROSTER, 3)).astype(np.uint32), heard=heard,
+                      data=rng.random((robots, width)))
+    # Entries never heard carry nothing (the allocators keep them at their defaults).
+    packets.task[heard < 0], packets.state[heard < 0], packets.work[heard < 0] = -1, 0, 0
+    decision = Decision(task=rng.integers(-1, 3, robots).astype(np.int8),
+                        state=rng.integers(0, 5, robots).astype(np.int8), potential=np.zeros((robots, 3), np.int16),
+                        go_home=rng.random(robots) < 0.5, report=np.zeros(robots, bool),
+                        demand_belief=rng.random((robots, 3)))
+    return ids, decision, packets
+
+
+def rows_of(seed: int, robots: int, width: int) -> tuple[status_rows.StatusTable, Packets]:
+    ids, decision, packets = batch(seed, robots, width)
+    rng = np.random.default_rng(seed + 1)
+    rows = status_rows.table(ids, rng.random(robots) < 0.8, decision, packets, rng.random((robots, 3)),
+                             rng.random(robots) < 0.5, rng.integers(0, 50, (robots, 3)))
+    return rows, packets
+
+
+def same(a: status_rows.StatusTable, b: status_rows.StatusTable) -> None:
+    for name in status_rows.StatusTable.__dataclass_fields__:
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10_000), robots=st.integers(0, ROSTER), width=st.integers(0, 4))
+def test_rows_cross_the_wire_unchanged_and_give_back_the_broadcasts(seed: int, robots: int, width: int) -> None:
+    rows, packets = rows_of(seed, robots, width)
+    wire = serialize_message(RobotStatuses(step=100, statuses=status_rows.rows_message(rows)))
+    back = status_rows.table_of(deserialize_message(wire, RobotStatuses).statuses)
+    same(rows, back)
+    again = status_rows.packets_of(back, ROSTER, width)
+    for name in ("sender", "task", "state", "work", "heard", "data"):
+        np.testing.assert_array_equal(getattr(again, name), getattr(packets, name), err_msg=name)
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10_000), robots=st.integers(1, ROSTER), picks=st.lists(st.integers(0, 100), max_size=6))
+def test_taking_rows_keeps_each_rows_own_gossip(seed: int, robots: int, picks: list[int]) -> None:
+    rows, packets = rows_of(seed, robots, 1)
+    index = np.array([p % robots for p in picks], np.int64)
+    taken = status_rows.packets_of(status_rows.take(rows, index), ROSTER, 1)
+    np.testing.assert_array_equal(taken.heard, packets.heard[index])
+    np.testing.assert_array_equal(taken.work, packets.work[index])
+    halves = status_rows.concat([status_rows.take(rows, np.arange(robots // 2)),
+                                 status_rows.take(rows, np.arange(robots // 2, robots))])
+    same(halves, rows)
+
+
+def test_a_row_is_the_robots_own_status() -> None:
+    rows, packets = rows_of(3, 5, 1)
+    msg = deserialize_message(serialize_message(status_rows.status_message(rows, 2, 77)), RobotStatus)
+    assert (msg.step, msg.robot_id, msg.task, msg.state) == (77, rows.robot_id[2], rows.task[2], rows.state[2])
+    assert (msg.live, msg.go_home, msg.carrying) == (rows.live[2], rows.go_home[2], rows.carrying[2])
+    assert (msg.pose.x, msg.pose.y, msg.pose.theta) == tuple(rows.pose[2])
+    known = np.flatnonzero(packets.heard[2] >= 0)
+    np.testing.assert_array_equal(np.asarray(msg.known_ids), known)
+    np.testing.assert_array_equal(np.asarray(msg.known_heard_step), packets.heard[2, known])
+    np.testing.assert_array_equal(np.asarray(msg.known_work).reshape(-1, 3), packets.work[2, known])
+    assert msg.allocator_data[0] == packets.data[2, 0] and list(msg.allocator_data[1:]) == [0.0] * 3
+
+
+def test_an_allocator_that_broadcasts_nothing_sends_rows_without_gossip() -> None:
+    ids, decision, _ = batch(1, 4, 0)
+    rows = status_rows.table(ids, np.ones(4, bool), decision, Packets.empty(ROSTER), np.zeros((4, 2)),
+                             np.zeros(4, bool), np.zeros((4, 3)))
+    assert rows.known_count.tolist() == [0] * 4 and rows.known_ids.shape == (0,)
+    assert rows.pose[:, 2].tolist() == [0.0] * 4  # no heading given: 0
+    assert len(status_rows.concat([])) == 0
