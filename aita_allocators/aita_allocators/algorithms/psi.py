@@ -16,9 +16,11 @@ in is taken after the drop). ``start: forager`` starts every robot at the same a
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Literal
 
+import numba as nb
 import numpy as np
 
 from aita_allocators.core.gossip import Belief, GossipAllocator, task_labels
@@ -131,8 +133,7 @@ class Psi(GossipAllocator[PsiState, PsiParams]):
     def task_of(self, x: np.ndarray) -> np.ndarray:
         """The interval (task) holding each age."""
         c = self._c
-        width = (c.x_max - c.x_min) / N_TASKS
-        return np.clip(((x - c.x_min) // width).astype(np.int64), 0, N_TASKS - 1).astype(np.int8)
+        return _tasks_of(np.asarray(x, np.float64), c.x_min, c.x_max)
 
     def initial_state(self, robot_ids: np.ndarray) -> PsiState:
         """Ages uniform over the range (keyed by robot), bounds open."""
@@ -165,32 +166,110 @@ class Psi(GossipAllocator[PsiState, PsiParams]):
     def act(self, state: PsiState, obs: Observation, belief: Belief, free: np.ndarray) -> PsiState:
         """Tighten the bounds on what was heard, move, forget; the task follows the age."""
         c = self._c
-        weights = psi_demand(belief.demand, self.params.demand_levels)
-        task_now = self.task_of(state.x)
-        x, x_low, x_high = state.x.copy(), state.x_low.copy(), state.x_high.copy()
-
-        has_packet = obs.inbox.packet >= 0
-        use = free[has_packet]
-        heard = np.flatnonzero(has_packet)[use]
-        if heard.size:
-            x_other = state.x_heard[use]
-            task_other = np.where(state.task_heard[use] < 0, self.task_of(x_other), state.task_heard[use])
-            mapped = map_neighbour(x_other, task_now[heard].astype(np.int64), task_other, weights[heard], c)
-            mine = x[heard]
-            lower = (mapped <= mine) & (mapped > x_low[heard])
-            upper = (mapped > mine) & (mapped < x_high[heard])
-            x_low[heard] = np.where(lower, mapped, x_low[heard])
-            x_high[heard] = np.where(upper, mapped, x_high[heard])
-
-        gap_low = (x - x_low) * np.where(x_low <= c.x_min, 2.0, 1.0)
-        gap_high = (x_high - x) * np.where(x_high >= c.x_max, 2.0, 1.0)
-        jitter = (2.0 * self.rng.uniform(Stream.PSI_MOVE, obs.robot_ids, obs.step)[:, 0] - 1.0) * c.delta
-        move = np.where(gap_low < gap_high, c.delta, np.where(gap_high < gap_low, -c.delta, jitter))
-        x = np.where(free, np.clip(x + move, c.x_min, c.x_max), x)
-        x_low = np.where(free, np.maximum(x_low - c.phi, c.x_min), x_low)
-        x_high = np.where(free, np.minimum(x_high + c.phi, c.x_max), x_high)
+        u_move = self.rng.uniform(Stream.PSI_MOVE, obs.robot_ids, obs.step)[:, 0]
+        x, x_low, x_high = _act(state.x, state.x_low, state.x_high, np.asarray(free, np.bool_),
+                                np.asarray(obs.inbox.packet >= 0, np.bool_), state.x_heard,
+                                np.asarray(state.task_heard, np.int64), np.asarray(belief.demand, np.float64), u_move,
+                                self.params.demand_levels, c.x_min, c.x_max, c.delta, c.phi)
         return PsiState(x, x_low, x_high, state.memory)
 
     def data(self, state: PsiState) -> np.ndarray:
         """Each robot's age."""
         return state.x[:, None]
+
+
+# ------------------------------------------------------------------ compiled rounds
+# Scalar loops, one robot at a time: a ROS robot node runs a batch of one, where array
+# expressions cost their call overhead each. Every float operation is the one the array form
+# (psi_demand, map_neighbour) does, in the same order, so results are bit-identical.
+
+
+@nb.njit(cache=True, inline="always")
+def _floor_divide(a: float, b: float) -> float:
+    """``a // b`` for floats exactly as numpy computes it (npy_divmod)."""
+    mod = np.fmod(a, b)
+    div = (a - mod) / b
+    if mod != 0.0 and ((b < 0) != (mod < 0)):
+        div -= 1.0
+    if div != 0.0:
+        floor = math.floor(div)
+        if div - floor > 0.5:
+            floor += 1.0
+        return floor
+    return math.copysign(0.0, a / b)
+
+
+@nb.njit(cache=True, inline="always")
+def _task_at(x: float, x_min: float, width: float) -> int:
+    return min(max(int(_floor_divide(x - x_min, width)), 0), N_TASKS - 1)
+
+
+@nb.njit(cache=True)
+def _tasks_of(x: np.ndarray, x_min: float, x_max: float) -> np.ndarray:
+    width = (x_max - x_min) / N_TASKS
+    out = np.empty(x.shape[0], np.int8)
+    for b in range(x.shape[0]):
+        out[b] = _task_at(x[b], x_min, width)
+    return out
+
+
+@nb.njit(cache=True)
+def _act(x: np.ndarray, x_low: np.ndarray, x_high: np.ndarray, free: np.ndarray, has_packet: np.ndarray,
+         x_heard: np.ndarray, task_heard: np.ndarray, demand: np.ndarray, u_move: np.ndarray, levels: int,
+         x_min: float, x_max: float, delta: float, phi: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One PSI round of the batch: hear (tighten the bounds), move, forget."""
+    width = (x_max - x_min) / N_TASKS
+    x, x_low, x_high = x.copy(), x_low.copy(), x_high.copy()
+    weights = np.empty(N_TASKS)
+    packet = -1
+    for b in range(x.shape[0]):
+        if has_packet[b]:
+            packet += 1
+        if not (has_packet[b] and free[b]):
+            continue
+        # psi_demand of this robot's believed demand.
+        top = demand[b, 0]
+        for t in range(1, N_TASKS):
+            top = max(top, demand[b, t])
+        for t in range(N_TASKS):
+            scaled = math.ceil((demand[b, t] / top if top > 0 else 0.0) * levels)
+            weights[t] = 1.0 if demand[b, t] <= 1 else min(max(scaled, 1.0), float(levels))
+        # map_neighbour: where the neighbour's age lands in this robot's frame.
+        own = _task_at(x[b], x_min, width)
+        x_other = x_heard[packet]
+        other = task_heard[packet] if task_heard[packet] >= 0 else _task_at(x_other, x_min, width)
+        w_own = weights[own]
+        mapped = x_other
+        if other != own:
+            lo_own = x_min + own * width
+            lo_other = x_min + other * width
+            ratio = weights[other] / w_own
+            between = 0.0
+            if other > own:
+                for t in range(own + 1, other):
+                    between += width * weights[t] / w_own
+                mapped = lo_own + width + between + (x_other - lo_other) * ratio
+            else:
+                for t in range(other + 1, own):
+                    between += width * weights[t] / w_own
+                mapped = lo_own - between - (lo_other + width - x_other) * ratio
+        mine = x[b]
+        if mapped <= mine and mapped > x_low[b]:
+            x_low[b] = mapped
+        if mapped > mine and mapped < x_high[b]:
+            x_high[b] = mapped
+    for b in range(x.shape[0]):
+        if not free[b]:
+            continue
+        gap_low = (x[b] - x_low[b]) * (2.0 if x_low[b] <= x_min else 1.0)
+        gap_high = (x_high[b] - x[b]) * (2.0 if x_high[b] >= x_max else 1.0)
+        if gap_low < gap_high:
+            move = delta
+        elif gap_high < gap_low:
+            move = -delta
+        else:
+            move = (2.0 * u_move[b] - 1.0) * delta
+        x[b] = min(max(x[b] + move, x_min), x_max)
+        x_low[b] = max(x_low[b] - phi, x_min)
+        x_high[b] = min(x_high[b] + phi, x_max)
+    return x, x_low, x_high

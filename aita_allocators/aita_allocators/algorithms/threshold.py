@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
+import numba as nb
 import numpy as np
 
 from aita_allocators.core.gossip import Belief, GossipAllocator, task_labels
@@ -68,21 +69,37 @@ class ResponseThreshold(GossipAllocator[ThresholdState, ThresholdParams]):
     def act(self, state: ThresholdState, obs: Observation, belief: Belief, free: np.ndarray) -> ThresholdState:
         """Engage or quit by threshold; learn thresholds if reinforced."""
         p = self.params
-        stimulus = np.maximum(belief.deficit(), 0.0)
         ids, step = obs.robot_ids, obs.step
-        rows = np.arange(ids.shape[0])
         considered = self.rng.integers(Stream.THRESHOLD_TASK, ids, step, N_TASKS)[:, 0]
-        s = stimulus[rows, considered]
-        theta = state.theta[rows, considered]
-        denominator = s * s + theta * theta
-        p_engage = np.where(denominator > 0, s * s / np.where(denominator > 0, denominator, 1.0), 0.0)
-        engage = free & (state.task < 0) & (self.rng.uniform(Stream.THRESHOLD_ENGAGE, ids, step)[:, 0] < p_engage)
-        quit_ = free & (state.task >= 0) & (self.rng.uniform(Stream.THRESHOLD_QUIT, ids, step)[:, 0] < p.p_quit)
-        task = np.where(engage, considered, np.where(quit_, NO_TASK, state.task)).astype(np.int8)
-        theta_all = state.theta
-        if p.thresholds == "reinforced":
-            worked = np.zeros_like(theta_all, dtype=bool)
-            working = task >= 0
-            worked[rows[working], task[working]] = True
-            theta_all = np.clip(np.where(worked, theta_all - p.learn, theta_all + p.forget), p.theta_min, p.theta_max)
-        return ThresholdState(task, theta_all, state.memory)
+        u_engage = self.rng.uniform(Stream.THRESHOLD_ENGAGE, ids, step)[:, 0]
+        u_quit = self.rng.uniform(Stream.THRESHOLD_QUIT, ids, step)[:, 0]
+        deficit = np.asarray(belief.deficit(), np.float64)
+        task, theta = _act(state.task, state.theta, deficit, np.asarray(free, np.bool_), considered, u_engage,
+                           u_quit, p.p_quit, p.thresholds == "reinforced", p.learn, p.forget, p.theta_min,
+                           p.theta_max)
+        return ThresholdState(task, theta, state.memory)
+
+
+@nb.njit(cache=True)
+def _act(task: np.ndarray, theta: np.ndarray, deficit: np.ndarray, free: np.ndarray, considered: np.ndarray,
+         u_engage: np.ndarray, u_quit: np.ndarray, p_quit: float, reinforced: bool, learn: float, forget: float,
+         theta_min: float, theta_max: float) -> tuple[np.ndarray, np.ndarray]:
+    """One round of the batch, robot by robot (compiled: a ROS robot node runs a batch of one).
+    An idle robot engages in the considered task with probability s^2 / (s^2 + theta^2)."""
+    new_task = task.copy()
+    new_theta = theta.copy()
+    for b in range(task.shape[0]):
+        t = considered[b]
+        s = max(deficit[b, t], 0.0)
+        th = theta[b, t]
+        denominator = s * s + th * th
+        p_engage = s * s / denominator if denominator > 0 else 0.0
+        if free[b] and task[b] < 0 and u_engage[b] < p_engage:
+            new_task[b] = t
+        elif free[b] and task[b] >= 0 and u_quit[b] < p_quit:
+            new_task[b] = NO_TASK
+        if reinforced:
+            for k in range(theta.shape[1]):
+                value = theta[b, k] - learn if new_task[b] == k else theta[b, k] + forget
+                new_theta[b, k] = min(max(value, theta_min), theta_max)
+    return new_task, new_theta

@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
+import numba as nb
 import numpy as np
 
 from aita_allocators.core.feedback import FeedbackParams
@@ -91,54 +92,77 @@ def aita_round(current: AitaState, lack: np.ndarray, u_join: np.ndarray, u_choic
     the join coin, the candidate choice, and the FIRST_RESERVE coin. Robots where ``active``
     is False (e.g. carrying a resource) keep their state untouched.
     """
-    state, task, rho = current.state, current.task, current.potential
-    batch = state.shape[0]
-    top = params.potential_max
+    batch = current.state.shape[0]
+    state, task, rho = _round(current.state, current.task, current.potential, np.asarray(lack, np.bool_),
+                              np.asarray(u_join, np.float64), np.asarray(u_choice, np.float64),
+                              np.asarray(u_reserve, np.float64), params.potential_max,
+                              _RULE_CODES[params.potential_rule], POTENTIAL_CEILING, params.p_join,
+                              params.p_reserve_to_temp,
+                              np.ones(batch, np.bool_) if active is None else np.asarray(active, np.bool_))
+    return AitaState(state, task, rho)
+
+
+_RULE_CODES = {"corrected": 0, "paper_literal": 1, "uncapped": 2}
+
+
+@nb.njit(cache=True)
+def _round(state: np.ndarray, task: np.ndarray, rho: np.ndarray, lack: np.ndarray, u_join: np.ndarray,
+           u_choice: np.ndarray, u_reserve: np.ndarray, top: int, rule: int, ceiling: int, p_join: float,
+           p_reserve: float, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Algorithm 1, robot by robot (compiled: a batch of one, as a ROS robot node runs it,
+    costs what the batch of thousands costs per robot)."""
     new_state, new_task, new_rho = state.copy(), task.copy(), rho.copy()
-
-    own = np.clip(task, 0, None).astype(np.intp)
-    lack_own = lack[np.arange(batch), own]
-
-    # RESTING: update potentials, then maybe join one candidate task.
-    resting = state == _RESTING
-    rule = params.potential_rule
-    # Above 3 a potential only tells "stuck" (paper_literal) or "still a candidate" (uncapped):
-    # both stop at the ceiling the messages carry, which changes no decision.
-    grown = np.minimum(rho + 1, top) if rule == "corrected" else np.minimum(
-        np.maximum(rho + 1, top) if rule == "paper_literal" else rho + 1, POTENTIAL_CEILING)
-    rho_resting = np.where(lack, grown, 0).astype(rho.dtype)
-    candidates = rho_resting >= top if rule == "uncapped" else rho_resting == top
-    n_candidates = candidates.sum(axis=1)
-    join = resting & (n_candidates > 0) & (u_join < params.p_join)
-    # The k-th candidate, k uniform in [0, n_candidates).
-    k = np.minimum((u_choice * n_candidates).astype(np.int64), np.maximum(n_candidates - 1, 0))
-    chosen = np.argmax(np.cumsum(candidates, axis=1) > k[:, None], axis=1)
-    new_rho[resting] = rho_resting[resting]
-    new_rho[join] = 0
-    new_task[join] = chosen[join]
-    new_state[join] = _TEMP
-
-    temp = state == _TEMP
-    new_state[temp] = np.where(lack_own[temp], _CORE, _FIRST)
-
-    core = state == _CORE
-    new_state[core] = np.where(lack_own[core], _CORE, _TEMP)
-
-    first = state == _FIRST
-    first_next = np.where(u_reserve < params.p_reserve_to_temp, _TEMP, _SECOND)
-    new_state[first] = np.where(lack_own[first], first_next[first], _RESTING)
-
-    second = state == _SECOND
-    new_state[second] = np.where(lack_own[second], _TEMP, _RESTING)
-
-    # A robot that falls back to RESTING forgets its task.
-    to_rest = (new_state == _RESTING) & ~resting
-    new_task[to_rest] = NO_TASK
-
-    if active is not None:
-        frozen = ~active
-        new_state[frozen], new_task[frozen], new_rho[frozen] = state[frozen], task[frozen], rho[frozen]
-    return AitaState(new_state, new_task, new_rho)
+    tasks = rho.shape[1]
+    for b in range(state.shape[0]):
+        if not active[b]:
+            continue
+        s = state[b]
+        lack_own = lack[b, max(task[b], 0)]
+        if s == _RESTING:
+            # Potentials grow on lack (by the run's rule) and reset on overload; a task whose
+            # potential reaches the top is a candidate.
+            candidates = 0
+            for t in range(tasks):
+                grown = 0
+                if lack[b, t]:
+                    grown = rho[b, t] + 1
+                    if rule == 0:
+                        grown = min(grown, top)
+                    elif rule == 1:
+                        # Above 3 a potential only tells "stuck" (paper_literal) or "still a
+                        # candidate" (uncapped): both stop at the ceiling the messages carry.
+                        grown = min(max(grown, top), ceiling)
+                    else:
+                        grown = min(grown, ceiling)
+                new_rho[b, t] = grown
+                if (grown >= top) if rule == 2 else (grown == top):
+                    candidates += 1
+            if candidates > 0 and u_join[b] < p_join:
+                # The k-th candidate, k uniform in [0, candidates).
+                k = min(int(u_choice[b] * candidates), candidates - 1)
+                chosen = 0
+                for t in range(tasks):
+                    g = new_rho[b, t]
+                    if (g >= top) if rule == 2 else (g == top):
+                        if k == 0:
+                            chosen = t
+                            break
+                        k -= 1
+                new_rho[b, :] = 0
+                new_task[b] = chosen
+                new_state[b] = _TEMP
+        elif s == _TEMP:
+            new_state[b] = _CORE if lack_own else _FIRST
+        elif s == _CORE:
+            new_state[b] = _CORE if lack_own else _TEMP
+        elif s == _FIRST:
+            new_state[b] = (_TEMP if u_reserve[b] < p_reserve else _SECOND) if lack_own else _RESTING
+        elif s == _SECOND:
+            new_state[b] = _TEMP if lack_own else _RESTING
+        # A robot that falls back to RESTING forgets its task.
+        if new_state[b] == _RESTING and s != _RESTING:
+            new_task[b] = NO_TASK
+    return new_state, new_task, new_rho
 
 
 def aita_step(current: AitaState, deficit: np.ndarray, robots: np.ndarray, step: int,

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
-from aita_allocators.core.demand import DemandParams, demand_from_work
+from aita_allocators.core.demand import DemandParams, growth
 from aita_allocators.core.interface import Inbox, Packets
 from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_TASKS, NO_TASK, State
 
@@ -52,11 +52,8 @@ class GossipTable:
 
     def note_self(self, step: int, task: np.ndarray, state: np.ndarray, work: np.ndarray) -> None:
         """Each robot knows itself exactly and first-hand, now."""
-        rows = np.arange(self.robot_ids.shape[0])
-        self.task[rows, self.robot_ids] = task
-        self.state[rows, self.robot_ids] = state
-        self.work[rows, self.robot_ids] = work
-        self.heard[rows, self.robot_ids] = step
+        _note_self(self.robot_ids, step, np.asarray(task, np.int8), np.asarray(state, np.int8),
+                   np.asarray(work, np.uint32), self.task, self.state, self.work, self.heard)
 
     def counted(self, step: int, gone_after: int) -> np.ndarray:
         """[B, N]: robots that still count as supply (heard of within ``gone_after`` steps)."""
@@ -69,7 +66,8 @@ class GossipTable:
     def demand(self, step: int, params: DemandParams) -> np.ndarray:
         """[B, 3]: believed demand, from every known robot's work (gone robots' work counts:
         it was done)."""
-        return demand_from_work(params, step, self.work.sum(axis=1, dtype=np.int64))
+        return _demand(self.work, float(params.initial[0]), float(params.initial[1]), float(params.initial[2]),
+                       growth(params, step))
 
     def packets(self, data: np.ndarray | None = None) -> Packets:
         """The tables as broadcasts (views, not copies: send them before the next step)."""
@@ -109,4 +107,31 @@ def _supply(task: np.ndarray, state: np.ndarray, heard: np.ndarray, step: int, g
             h = heard[b, j]
             if h >= 0 and step - h <= gone_after and state[b, j] >= working_from and task[b, j] >= 0:
                 out[b, task[b, j]] += 1
+    return out
+
+
+@nb.njit(cache=True)
+def _note_self(robot_ids: np.ndarray, step: int, task: np.ndarray, state: np.ndarray, work: np.ndarray,
+               t_task: np.ndarray, t_state: np.ndarray, t_work: np.ndarray, t_heard: np.ndarray) -> None:
+    for b in range(robot_ids.shape[0]):
+        j = robot_ids[b]
+        t_task[b, j], t_state[b, j], t_heard[b, j] = task[b], state[b], step
+        for t in range(t_work.shape[2]):
+            t_work[b, j, t] = work[b, t]
+
+
+@nb.njit(cache=True)
+def _demand(work: np.ndarray, initial_0: float, initial_1: float, initial_2: float, grown: float) -> np.ndarray:
+    """[B, 3]: :func:`~aita_allocators.core.demand.demand_from_work` of each table's work summed
+    over the roster (int64 sums: no overflow), the same float operations in the same order."""
+    out = np.empty((work.shape[0], N_TASKS))
+    for b in range(work.shape[0]):
+        total = np.zeros(N_TASKS, np.int64)
+        for j in range(work.shape[1]):
+            for t in range(N_TASKS):
+                total[t] += work[b, j, t]
+        w0, w1, w2 = float(total[0]), float(total[1]), float(total[2])
+        out[b, 0] = initial_0 + grown - w0
+        out[b, 1] = initial_1 + w0 - w1
+        out[b, 2] = initial_2 + w1 - w2
     return out

@@ -49,6 +49,11 @@ class Packets:
         return Packets(sender=self.sender[start:end], task=self.task[start:end], state=self.state[start:end],
                        work=self.work[start:end], heard=self.heard[start:end], data=self.data[start:end])
 
+    def copy(self) -> Packets:
+        """A copy that later changes to the source (an allocator's table) do not reach."""
+        return Packets(sender=self.sender.copy(), task=self.task.copy(), state=self.state.copy(),
+                       work=self.work.copy(), heard=self.heard.copy(), data=self.data.copy())
+
     def rows_at(self, index: np.ndarray) -> Packets:
         """Rows ``index``, in that order (copies)."""
         return Packets(sender=self.sender[index], task=self.task[index], state=self.state[index],

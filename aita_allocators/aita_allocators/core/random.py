@@ -79,6 +79,11 @@ class CounterRandom:
     def uniform(self, stream: Stream, robots: np.ndarray | int, step: int, count: int = 1,
                 other: np.ndarray | int = 0) -> np.ndarray:
         """Uniform floats in [0, 1), shape ``robots.shape + (count,)``."""
+        robots_arr = np.asarray(robots)
+        if robots_arr.ndim == 1 and np.ndim(other) == 0:
+            # The common case, compiled: the same words as bits(), without its dozen array passes.
+            return _uniform_block(self._seed_key, int(stream), robots_arr.astype(np.int64), int(step), int(count),
+                                  int(other))
         words = self.bits(stream, robots, step, count, other)
         return (words >> np.uint64(11)).astype(np.float64) * (1.0 / 9007199254740992.0)
 
@@ -114,3 +119,14 @@ def uniform_at(seed_key: np.uint64, stream: int, robot: int, step: int, index: i
            ^ (_U64(robot) * _U64(0xA0761D6478BD642F)) ^ (_U64(other) * _U64(0x589965CC75374CC3)))
     word = _mix_scalar(_mix_scalar(key ^ (_U64(index) * _U64(0x8EBC6AF09C88C6E3))) + _U64(0x9E3779B97F4A7C15))
     return float(word >> _U64(11)) * (1.0 / 9007199254740992.0)
+
+
+@_nb.njit(cache=True)
+def _uniform_block(seed_key: np.uint64, stream: int, robots: np.ndarray, step: int, count: int,
+                   other: int) -> np.ndarray:
+    """``CounterRandom.uniform`` for a 1-D batch of robots and one ``other``."""
+    out = np.empty((robots.shape[0], count))
+    for b in range(robots.shape[0]):
+        for i in range(count):
+            out[b, i] = uniform_at(seed_key, stream, robots[b], step, i, other)
+    return out

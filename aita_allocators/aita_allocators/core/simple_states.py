@@ -6,10 +6,13 @@ import numpy as np
 from aita_allocators.core.interface import Decision
 from aita_allocators.core.vocabulary import N_TASKS, State
 
+# Plain ints: IntEnum attribute access costs a Python call each time, and this runs every step.
+_CORE, _RESTING = int(State.CORE_WORKER), int(State.RESTING)
+
 
 def state_of(task: np.ndarray) -> np.ndarray:
     """CORE_WORKER where a task is set, RESTING where none."""
-    return np.where(task >= 0, State.CORE_WORKER, State.RESTING).astype(np.int8)
+    return np.where(task >= 0, np.int8(_CORE), np.int8(_RESTING))
 
 
 def decision_for(task: np.ndarray, demand_belief: np.ndarray | None = None) -> Decision:

@@ -42,9 +42,17 @@ class Sensed:
 
 def sensed(msg: WorldSensing, robot: int) -> Sensed:
     """Robot ``robot``'s row of the world's sensing."""
-    return Sensed(step=int(msg.step), robot=robot, live=bool(msg.live[robot]), carrying=bool(msg.carrying[robot]),
-                  area=int(msg.area[robot]), pose=(float(msg.x[robot]), float(msg.y[robot]), float(msg.theta[robot])),
-                  work=np.asarray(msg.work_done[3 * robot:3 * robot + 3], np.uint32), nest_down=bool(msg.nest_down))
+    return sensed_rows(msg, [robot])[0]
+
+
+def sensed_rows(msg: WorldSensing, robots: list[int]) -> list[Sensed]:
+    """The rows of ``robots`` (a robot process's), the message read once for all of them."""
+    step, down = int(msg.step), bool(msg.nest_down)
+    live, carrying, area = list(msg.live), list(msg.carrying), np.asarray(msg.area).tolist()
+    x, y, theta = (np.asarray(v, np.float64).tolist() for v in (msg.x, msg.y, msg.theta))
+    work = np.asarray(msg.work_done, np.uint32).reshape(-1, 3)
+    return [Sensed(step=step, robot=r, live=bool(live[r]), carrying=bool(carrying[r]), area=int(area[r]),
+                   pose=(x[r], y[r], theta[r]), work=work[r], nest_down=down) for r in robots]
 
 
 def observation(seen: Sensed, packet: Packets | None, reply: Report.Response | None, roster: int,
@@ -52,18 +60,20 @@ def observation(seen: Sensed, packet: Packets | None, reply: Report.Response | N
     """One robot's observation of a step, as a batch of one (``packet``: the one broadcast the
     radio delivered to it, or None)."""
     ids = np.array([seen.robot], np.int64)
-    if packet is not None:
-        box = Inbox(packet=np.array([0]), packets=packet)
-    else:
-        box = Inbox.nothing(1, roster, data_width)
+    box = Inbox(packet=_FIRST, packets=packet) if packet is not None else Inbox.nothing(1, roster, data_width)
     nest = NestReply.nothing(1)
     if reply is not None and reply.delivered:
         nest.delivered[0] = True
         nest.task[0], nest.state[0] = reply.task, reply.state
         nest.potential[0] = np.asarray(reply.potentials, np.int16)
     return Observation(step=seen.step, robot_ids=ids, carrying=np.array([seen.carrying]),
-                       in_dump=np.array([seen.area == WorldSensing.AREA_DUMP]), work_done=seen.work[None, :],
+                       in_dump=np.array([seen.area == _DUMP]), work_done=seen.work[None, :],
                        inbox=box, reply=nest, active=np.array([seen.live]))
+
+
+# A batch of one's inbox row pointing at its one packet (never written to).
+_FIRST = np.zeros(1, np.int64)
+_DUMP = int(WorldSensing.AREA_DUMP)
 
 
 def report_request(step: int, robot: int, decision: Decision, seen: Sensed) -> Report.Request:

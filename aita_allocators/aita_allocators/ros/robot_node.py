@@ -28,14 +28,14 @@ from rclpy.node import Node
 
 from aita_allocators import graph
 from aita_allocators.algorithms import create, uses_nest
-from aita_allocators.core.interface import Context, Packets
+from aita_allocators.core.interface import Context, Decision, Packets
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import convert, qos, status_rows
 from aita_allocators.ros.convert import Sensed
 from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.seal import Opener, Sealer, load_run_key
-from aita_allocators.ros.status_rows import MalformedRows, StatusTable
+from aita_allocators.ros.status_rows import MalformedRows
 from aita_allocators.ros.validate import Rejections, delivery_problem, sensing_problem
 from aita_allocators.run_config import RunConfig, run_config_from_mapping
 from aita_msgs.msg import RadioDelivery, RobotStatuses, WorldSensing
@@ -125,10 +125,11 @@ class RobotNode(Node):
         self.reply = None
         self.state, decision = self.allocator.step(self.state, obs)
         packets = self.allocator.packets(self.state) if self.talks and seen.live else None
-        status = Answer(step, status_rows.table(self.ids, np.array([seen.live]), decision,
-                                                packets if packets is not None else _NO_PACKETS,
-                                                np.asarray(seen.pose)[None, :], np.array([seen.carrying]),
-                                                seen.work[None, :]))
+        # The broadcast is copied: the allocator's packets are views of its table, which the
+        # next step changes, and the group may send this answer later (a report pending).
+        status = Answer(step, self.robot, seen.live, decision,
+                        packets.copy() if packets is not None else None, seen.pose,
+                        seen.carrying, seen.work)
         if self.report_client is not None and seen.live and bool(decision.report[0]) and not seen.nest_down:
             self.busy_step = step
             request = convert.report_request(step, self.robot, decision, seen)
@@ -198,7 +199,12 @@ class RobotGroup:
         self.host = host
         host.group = self  # the group lives as long as its host node
         self.robots = [node.robot for node in self.nodes]
-        self.pending: dict[int, dict[int, StatusTable]] = {}
+        self.pending: dict[int, dict[int, Answer]] = {}
+        # What a robot that broadcasts nothing this step sends (no gossip entries).
+        self.silent = Packets(sender=np.zeros(1, np.int64), task=np.full((1, self.roster), -1, np.int8),
+                              state=np.zeros((1, self.roster), np.int8),
+                              work=np.zeros((1, self.roster, 3), np.uint32), heard=np.full((1, self.roster), -1),
+                              data=np.zeros((1, host.allocator.data_width)))
         self.status_pub: Any = None
         self.talks = host.talks
         self.rejected = Rejections(host.get_logger())
@@ -231,15 +237,31 @@ class RobotGroup:
         """Collect a node's status; send the step's statuses once every node has answered
         (a step some node skipped, being late, goes out as it is when a newer one starts)."""
         step = status.step
-        self.pending.setdefault(step, {})[int(status.row.robot_id[0])] = status.row
+        self.pending.setdefault(step, {})[status.robot] = status
         for old in sorted(k for k in self.pending if k < step):
             self._send(old)
         if len(self.pending[step]) == len(self.nodes):
             self._send(step)
 
     def _send(self, step: int) -> None:
-        statuses = self.pending.pop(step)
-        rows = status_rows.concat([statuses[r] for r in self.robots if r in statuses])
+        """The step's answers as one table of rows (built once for the group: per robot it
+        cost as much as the robot's allocator)."""
+        pending = self.pending.pop(step)
+        answers = [pending[r] for r in self.robots if r in pending]
+        decision = Decision(task=np.array([int(a.decision.task[0]) for a in answers], np.int8),
+                            state=np.array([int(a.decision.state[0]) for a in answers], np.int8),
+                            potential=np.zeros((len(answers), 3), np.int16),
+                            go_home=np.array([bool(a.decision.go_home[0]) for a in answers]),
+                            report=np.zeros(len(answers), bool),
+                            demand_belief=np.concatenate([a.decision.demand_belief for a in answers]))
+        packets = _NO_PACKETS
+        if self.talks:
+            sent = [self.silent if a.packets is None else a.packets for a in answers]
+            packets = Packets(**{name: np.concatenate([getattr(p, name) for p in sent])
+                                 for name in ("sender", "task", "state", "work", "heard", "data")})
+        rows = status_rows.table(np.array([a.robot for a in answers], np.int64), np.array([a.live for a in answers]),
+                                 decision, packets, np.array([a.pose for a in answers]),
+                                 np.array([a.carrying for a in answers]), np.stack([a.work for a in answers]))
         self.status_pub.publish(RobotStatuses(step=step, statuses=status_rows.rows_message(rows)))
 
     def _on_sensing(self, msg: WorldSensing) -> None:
@@ -247,8 +269,8 @@ class RobotGroup:
         if problem is not None:
             self.rejected.drop(graph.SENSING, problem)
             return
-        for node in self.nodes:
-            node.take_sensing(convert.sensed(msg, node.robot))
+        for node, seen in zip(self.nodes, convert.sensed_rows(msg, self.robots)):
+            node.take_sensing(seen)
 
     def _on_delivery(self, msg: RadioDelivery) -> None:
         try:
@@ -270,10 +292,16 @@ class RobotGroup:
 
 @dataclass(frozen=True)
 class Answer:
-    """A node's answer to a step: its row of the statuses its group sends."""
+    """A node's answer to a step, which its group sends as the node's row of the statuses."""
 
     step: int
-    row: StatusTable
+    robot: int
+    live: bool
+    decision: Decision  # a batch of one
+    packets: Packets | None  # its broadcast (one row), None when it broadcasts nothing
+    pose: tuple[float, float, float]
+    carrying: bool
+    work: np.ndarray  # uint32 [3]
 
 
 # A batch of one that broadcasts nothing (allocators that do not talk, robots not live).

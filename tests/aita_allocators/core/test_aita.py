@@ -148,3 +148,58 @@ def test_same_seed_same_trajectory(aita_params, sequence, seed) -> None:
         return out
 
     assert trajectory() == trajectory()
+
+
+def _vectorised_round(current: AitaState, lack, u_join, u_choice, u_reserve, params, active) -> AitaState:
+    """Algorithm 1 as array operations over the batch: the reference the compiled round must equal."""
+    from aita_allocators.core.aita import POTENTIAL_CEILING
+
+    state, task, rho = current.state, current.task, current.potential
+    top, rule = params.potential_max, params.potential_rule
+    new_state, new_task, new_rho = state.copy(), task.copy(), rho.copy()
+    lack_own = lack[np.arange(state.shape[0]), np.clip(task, 0, None).astype(np.intp)]
+    resting = state == State.RESTING
+    grown = np.minimum(rho + 1, top) if rule == "corrected" else np.minimum(
+        np.maximum(rho + 1, top) if rule == "paper_literal" else rho + 1, POTENTIAL_CEILING)
+    rho_resting = np.where(lack, grown, 0).astype(rho.dtype)
+    candidates = rho_resting >= top if rule == "uncapped" else rho_resting == top
+    n = candidates.sum(axis=1)
+    join = resting & (n > 0) & (u_join < params.p_join)
+    k = np.minimum((u_choice * n).astype(np.int64), np.maximum(n - 1, 0))
+    chosen = np.argmax(np.cumsum(candidates, axis=1) > k[:, None], axis=1)
+    new_rho[resting] = rho_resting[resting]
+    new_rho[join] = 0
+    new_task[join] = chosen[join]
+    new_state[join] = State.TEMP_WORKER
+    for s, on_lack, otherwise in ((State.TEMP_WORKER, State.CORE_WORKER, State.FIRST_RESERVE),
+                                  (State.CORE_WORKER, State.CORE_WORKER, State.TEMP_WORKER),
+                                  (State.SECOND_RESERVE, State.TEMP_WORKER, State.RESTING)):
+        rows = state == s
+        new_state[rows] = np.where(lack_own[rows], on_lack, otherwise)
+    first = state == State.FIRST_RESERVE
+    first_next = np.where(u_reserve < params.p_reserve_to_temp, State.TEMP_WORKER, State.SECOND_RESERVE)
+    new_state[first] = np.where(lack_own[first], first_next[first], State.RESTING)
+    new_task[(new_state == State.RESTING) & ~resting] = NO_TASK
+    frozen = ~active
+    new_state[frozen], new_task[frozen], new_rho[frozen] = state[frozen], task[frozen], rho[frozen]
+    return AitaState(new_state, new_task, new_rho)
+
+
+@pytest.mark.parametrize("rule", ["corrected", "paper_literal", "uncapped"])
+def test_the_compiled_round_equals_the_vectorised_algorithm(aita_params, rule) -> None:
+    params = replace(aita_params, potential_rule=rule)
+    rng = np.random.default_rng(5)
+    for _ in range(200):
+        batch = int(rng.integers(1, 30))
+        states = rng.integers(0, 5, batch).astype(np.int8)
+        tasks = np.where(states == State.RESTING, NO_TASK, rng.integers(0, 3, batch)).astype(np.int8)
+        current = AitaState(states, tasks,
+                            rng.integers(0, 6 if rule != "corrected" else 4, (batch, 3)).astype(np.int16))
+        lack = rng.random((batch, 3)) < 0.6
+        coins = rng.random((3, batch))
+        active = rng.random(batch) < 0.8
+        got = aita_round(current, lack, coins[0], coins[1], coins[2], params, active)
+        want = _vectorised_round(current, lack, coins[0], coins[1], coins[2], params, active)
+        for name in ("state", "task", "potential"):
+            np.testing.assert_array_equal(getattr(got, name), getattr(want, name), err_msg=name)
+            assert getattr(got, name).dtype == getattr(want, name).dtype

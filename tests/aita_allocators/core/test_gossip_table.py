@@ -68,3 +68,16 @@ def test_merging_from_views_of_the_same_memory_is_order_safe() -> None:
     copy.merge(Inbox(packet=ring, packets=copy.copy().packets()))
     for name in ("task", "state", "work", "heard"):
         np.testing.assert_array_equal(getattr(shared, name), getattr(copy, name))
+
+
+def test_the_believed_demand_is_demand_from_work_of_the_summed_table() -> None:
+    from aita_allocators.core.demand import DemandParams, demand_from_work
+
+    rng = np.random.default_rng(2)
+    params = DemandParams(initial=(23.5, 0.0, 1.0), increase=0.7, period=13)
+    for _ in range(50):
+        table = GossipTable.initial(np.arange(4), 30)
+        table.work[:] = rng.integers(0, 5000, table.work.shape)
+        step = int(rng.integers(0, 100_000))
+        expected = demand_from_work(params, step, table.work.sum(axis=1, dtype=np.int64))
+        np.testing.assert_array_equal(table.demand(step, params), expected)

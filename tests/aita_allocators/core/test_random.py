@@ -51,3 +51,14 @@ def test_the_compiled_scalar_draw_is_bit_identical_to_the_batched_one() -> None:
     for row, robot in enumerate(robots):
         for index in range(3):
             assert uniform_at(rng.seed_key, int(Stream.RADIO_LOSS), int(robot), step, index, other) == batch[row, index]
+
+
+@pytest.mark.parametrize("robots", [np.arange(5), np.array([3]), np.arange(1000) * 7, np.zeros(0, np.int64)])
+@pytest.mark.parametrize("step", [0, 12_345, 2**31 + 5])
+def test_the_compiled_batch_draw_gives_the_words_of_bits(robots: np.ndarray, step: int) -> None:
+    rng = CounterRandom(7)
+    for other in (0, 99):
+        words = rng.bits(Stream.AITA, robots, step, 3, other)
+        expected = (words >> np.uint64(11)).astype(np.float64) * (1.0 / 9007199254740992.0)
+        drawn = rng.uniform(Stream.AITA, robots, step, 3, other)
+        assert drawn.shape == expected.shape and (drawn == expected).all()

@@ -1,0 +1,113 @@
+"""The compiled rounds equal the array form of each algorithm, bit for bit."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from aita_allocators.algorithms.psi import PsiPreset, _act, _tasks_of, map_neighbour, psi_demand
+from aita_allocators.core.vocabulary import N_TASKS
+
+PRESET = PsiPreset(x_min=0.0, x_max=300.0, delta=1.0, phi=0.5)
+
+
+def psi_round_as_arrays(x, x_low, x_high, free, has_packet, x_heard, task_heard, demand, u_move, levels, c):
+    """PSI's round as array expressions (psi_demand, map_neighbour): the reference."""
+    width = (c.x_max - c.x_min) / N_TASKS
+
+    def task_of(v):
+        return np.clip(((v - c.x_min) // width).astype(np.int64), 0, N_TASKS - 1).astype(np.int8)
+
+    weights = psi_demand(demand, levels)
+    task_now = task_of(x)
+    x, x_low, x_high = x.copy(), x_low.copy(), x_high.copy()
+    use = free[has_packet]
+    heard = np.flatnonzero(has_packet)[use]
+    if heard.size:
+        x_other = x_heard[use]
+        task_other = np.where(task_heard[use] < 0, task_of(x_other), task_heard[use])
+        mapped = map_neighbour(x_other, task_now[heard].astype(np.int64), task_other, weights[heard], c)
+        mine = x[heard]
+        lower = (mapped <= mine) & (mapped > x_low[heard])
+        upper = (mapped > mine) & (mapped < x_high[heard])
+        x_low[heard] = np.where(lower, mapped, x_low[heard])
+        x_high[heard] = np.where(upper, mapped, x_high[heard])
+    gap_low = (x - x_low) * np.where(x_low <= c.x_min, 2.0, 1.0)
+    gap_high = (x_high - x) * np.where(x_high >= c.x_max, 2.0, 1.0)
+    jitter = (2.0 * u_move - 1.0) * c.delta
+    move = np.where(gap_low < gap_high, c.delta, np.where(gap_high < gap_low, -c.delta, jitter))
+    x = np.where(free, np.clip(x + move, c.x_min, c.x_max), x)
+    x_low = np.where(free, np.maximum(x_low - c.phi, c.x_min), x_low)
+    x_high = np.where(free, np.minimum(x_high + c.phi, c.x_max), x_high)
+    return x, x_low, x_high
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_compiled_psi_round_equals_the_array_form(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    c = PRESET
+    for _ in range(100):
+        b = int(rng.integers(1, 25))
+        x = rng.uniform(c.x_min, c.x_max, b)
+        # Ages on interval edges too, where the floor division decides the task.
+        x[rng.random(b) < 0.2] = rng.choice([0.0, 100.0, 200.0, 300.0])
+        x_low = np.maximum(x - rng.uniform(0, 80, b), c.x_min)
+        x_high = np.minimum(x + rng.uniform(0, 80, b), c.x_max)
+        x_low[rng.random(b) < 0.2] = c.x_min
+        free, has_packet = rng.random(b) < 0.8, rng.random(b) < 0.6
+        heard = int(has_packet.sum())
+        x_heard = rng.uniform(c.x_min, c.x_max, heard)
+        task_heard = rng.integers(-1, 3, heard)
+        demand = rng.uniform(-5, 60, (b, 3))
+        demand[rng.random((b, 3)) < 0.2] = rng.choice([0.0, 1.0, 0.5])
+        u = rng.random(b)
+        got = _act(x, x_low, x_high, free, has_packet, x_heard, task_heard, demand, u, 20, c.x_min, c.x_max,
+                   c.delta, c.phi)
+        want = psi_round_as_arrays(x, x_low, x_high, free, has_packet, x_heard, task_heard, demand, u, 20, c)
+        for g, w in zip(got, want):
+            np.testing.assert_array_equal(g, w)
+
+
+def test_the_compiled_interval_of_an_age_is_numpys_floor_division() -> None:
+    width = (PRESET.x_max - PRESET.x_min) / N_TASKS
+    x = np.concatenate([np.linspace(-1, 301, 10_001), [0.0, 100.0, 200.0, 300.0, 99.99999999999999, 1e-300]])
+    expected = np.clip(((x - PRESET.x_min) // width).astype(np.int64), 0, N_TASKS - 1).astype(np.int8)
+    np.testing.assert_array_equal(_tasks_of(x, PRESET.x_min, PRESET.x_max), expected)
+
+
+def threshold_round_as_arrays(task, theta_all, deficit, free, considered, u_engage, u_quit, p_quit, reinforced,
+                              learn, forget, theta_min, theta_max):
+    """The response-threshold round as array expressions: the reference."""
+    stimulus = np.maximum(deficit, 0.0)
+    rows = np.arange(task.shape[0])
+    s = stimulus[rows, considered]
+    theta = theta_all[rows, considered]
+    denominator = s * s + theta * theta
+    p_engage = np.where(denominator > 0, s * s / np.where(denominator > 0, denominator, 1.0), 0.0)
+    engage = free & (task < 0) & (u_engage < p_engage)
+    quit_ = free & (task >= 0) & (u_quit < p_quit)
+    new_task = np.where(engage, considered, np.where(quit_, -1, task)).astype(np.int8)
+    if reinforced:
+        worked = np.zeros_like(theta_all, dtype=bool)
+        working = new_task >= 0
+        worked[rows[working], new_task[working]] = True
+        theta_all = np.clip(np.where(worked, theta_all - learn, theta_all + forget), theta_min, theta_max)
+    return new_task, theta_all
+
+
+@pytest.mark.parametrize("reinforced", [False, True])
+def test_the_compiled_threshold_round_equals_the_array_form(reinforced: bool) -> None:
+    from aita_allocators.algorithms.threshold import _act as threshold_act
+
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        b = int(rng.integers(1, 25))
+        task = rng.integers(-1, 3, b).astype(np.int8)
+        theta = rng.uniform(0, 10, (b, 3))
+        theta[rng.random((b, 3)) < 0.1] = 0.0
+        deficit = rng.uniform(-5, 5, (b, 3))
+        deficit[rng.random((b, 3)) < 0.1] = 0.0
+        args = (task, theta, deficit, rng.random(b) < 0.8, rng.integers(0, 3, b), rng.random(b), rng.random(b), 0.2,
+                reinforced, 0.5, 0.1, 1.0, 8.0)
+        for g, w in zip(threshold_act(*args), threshold_round_as_arrays(*args)):
+            np.testing.assert_array_equal(g, w)
+            assert g.dtype == w.dtype
