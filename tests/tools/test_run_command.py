@@ -157,3 +157,15 @@ def test_aita_metrics_prints_json_alone_and_its_summary_equals_the_runs(tmp_path
     printed = json.loads(result.stdout)  # stdout is the JSON alone
     assert printed == json.loads((out / "metrics" / "summary.json").read_text())
     assert printed == json.loads((out / "summary.json").read_text())
+
+
+def test_bench_measures_one_row_per_case_and_what_recording_keeps(tmp_path: Path) -> None:
+    result = aita("bench", "--json", "--robots", "40", "--allocator", "gta", "--steps", "30", "--out", str(tmp_path))
+    assert result.returncode == 0, result.stderr
+    rows = [json.loads(line) for line in result.stdout.splitlines()]
+    assert [r["allocator"] for r in rows] == ["gta"]  # an allocator outside the default cases: once
+    result = aita("bench", "--json", "--robots", "40", "--allocator", "daita", "--steps", "30", "--out", str(tmp_path))
+    rows = [json.loads(line) for line in result.stdout.splitlines()]
+    recorded = [r for r in rows if r.get("recorded")]
+    assert len(rows) == 2 and len(recorded) == 1
+    assert 0 < recorded[0]["recorded_share"] and recorded[0]["unrecorded_steps_per_s"] > 0

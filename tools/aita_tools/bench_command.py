@@ -2,7 +2,8 @@
 
 In-process cases: 40 robots (avoidance on) for the allocators that talk and for RND, and
 100 / 1,000 / 10,000 robots in arenas grown at equal density (arena scaled by
-sqrt(N / 40), resources by N / 40). Recording is off: this measures stepping.
+sqrt(N / 40), resources by N / 40). Recording is off: this measures stepping; one more row
+measures DAITA at 40 robots recording its bag as a run does, beside the same unrecorded.
 """
 from __future__ import annotations
 
@@ -55,6 +56,30 @@ def measure_inproc(robots: int, allocator: str, steps: int) -> dict[str, Any]:
             "us_per_robot_step": round(1e6 * wall / (steps * robots), 2), "avoidance": exp.world.robot.avoidance}
 
 
+def measure_recorded(robots: int, allocator: str, steps: int) -> dict[str, Any]:
+    """Steps per second of the in-process engine writing its bag as a run does (statuses every
+    ``record.status_every`` steps), beside the same steps unrecorded: the share recording keeps."""
+    import tempfile
+
+    from aita_sim.engine.inproc import Simulation
+    from aita_sim.engine.step_recorder import StepRecorder
+
+    exp = load_experiment("default.yaml", scaled(robots, allocator, steps))
+    unrecorded = measure_inproc(robots, allocator, steps)["steps_per_s"]
+    sim = Simulation(exp)
+    for _ in range(min(50, steps)):
+        sim.step()
+    with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp, StepRecorder(Path(tmp) / "bag", exp) as recorder:
+        started = time.perf_counter()
+        for _ in range(steps):
+            sim.step(recorder)
+        wall = time.perf_counter() - started
+    recorded = steps / wall
+    return {"engine": "inproc", "robots": robots, "allocator": allocator, "steps": steps, "recorded": True,
+            "status_every": exp.record.status_every, "steps_per_s": round(recorded, 1),
+            "unrecorded_steps_per_s": unrecorded, "recorded_share": round(recorded / unrecorded, 3)}
+
+
 def bench_ros(args: Any) -> list[dict[str, Any]]:
     """``aita bench --engine ros``: steps per second of the node set for 10, 40, 100 robots."""
     import tempfile
@@ -98,6 +123,7 @@ def main(args: argparse.Namespace) -> int:
             cases = [c for c in cases if c[0] in wanted] or [(n, args.allocator or "rnd") for n in sorted(wanted)]
         if args.allocator:
             cases = [c for c in cases if c[1] == args.allocator] or [(c[0], args.allocator) for c in cases]
+        cases = list(dict.fromkeys(cases))  # one row per case, in order
         rows = []
         for robots, allocator in cases:
             steps = args.steps or (2000 if robots <= 100 else 400 if robots <= 1000 else 60)
@@ -110,6 +136,14 @@ def main(args: argparse.Namespace) -> int:
                       f"{row['steps_per_s']:>10.1f} steps/s "
                       f"{row['robot_steps_per_s']:>12.0f} robot-steps/s {row['us_per_robot_step']:>7.2f} us/robot-step",
                       flush=True)
+        if (40, "daita") in cases:
+            # What recording costs, on the README's main job (experiment 1, DAITA, 40 robots).
+            row = measure_recorded(40, "daita", args.steps or 2000)
+            rows.append(row)
+            print(json.dumps(row) if args.json else
+                  f"{'inproc':>7} {40:>6} {'daita':>9} {row['steps_per_s']:>10.1f} steps/s recorded "
+                  f"({100 * row['recorded_share']:.0f} % of {row['unrecorded_steps_per_s']:.1f} unrecorded)",
+                  flush=True)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "bench.json").write_text(json.dumps({"host": platform.node(), "python": platform.python_version(),

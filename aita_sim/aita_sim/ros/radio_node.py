@@ -97,7 +97,8 @@ class RadioNode(Node):
             self.rejected.drop(graph.STATUSES, problem)
             return
         # A robot out of the arena answers the world, but does not broadcast.
-        rows = status_rows.take(rows, np.flatnonzero(rows.live))
+        if not rows.live.all():
+            rows = status_rows.take(rows, np.flatnonzero(rows.live))
         if len(rows):
             self.statuses.setdefault(step, []).append(rows)
             self.heard.setdefault(step, set()).update(rows.robot_id.tolist())
@@ -119,10 +120,12 @@ class RadioNode(Node):
         rows = status_rows.concat(self.statuses.pop(step, []))
         self.first_seen.pop(step, None)
         live = np.asarray(world.live, bool)
-        # One row per sender, in robot order (a status sent twice counts once).
-        _, first = np.unique(rows.robot_id, return_index=True)
-        rows = status_rows.take(rows, first)
-        rows = status_rows.take(rows, np.flatnonzero(live[rows.robot_id]))
+        # One row per sender, in robot order (a status sent twice counts once): usually so already.
+        if len(rows) and not (np.diff(rows.robot_id) > 0).all():
+            _, first = np.unique(rows.robot_id, return_index=True)
+            rows = status_rows.take(rows, first)
+        if not live[rows.robot_id].all():
+            rows = status_rows.take(rows, np.flatnonzero(live[rows.robot_id]))
         senders = rows.robot_id
         positions = np.stack([np.asarray(world.x), np.asarray(world.y)], axis=1)
         listening = live.copy()

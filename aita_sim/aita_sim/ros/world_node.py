@@ -192,12 +192,16 @@ class WorldNode(Node):
             self.old_nest_pid = self.nest_pid
             self._tell(control.NestTransition(event=event.value, step=k))
             return
-        self.clock_pub.publish(messages.clock(k, self.dt))
+        # /clock and the viewers' topics are for tools that may come and go (the recorder makes
+        # its own): built only while someone listens.
+        if self.clock_pub.get_subscription_count():
+            self.clock_pub.publish(messages.clock(k, self.dt))
         demand = self.schedule.true_demand(k, w.total_work())
         self.demand_pub.publish(messages.demand_supply(k, self.dt, demand, w.supply(), w.processed()))
         if k % self.exp.record.snapshot_every == 0:
             self.snapshot_pub.publish(messages.snapshot(s, self.dt))
-        if k % self.viewer_every == 0 or k % self.exp.record.snapshot_every == 0:
+        if (k % self.viewer_every == 0 or k % self.exp.record.snapshot_every == 0) and (
+                self.poses_pub.get_subscription_count() or self.markers_pub.get_subscription_count()):
             self._publish_viewers()
         self.answers.clear()
         self._send_sensing()
