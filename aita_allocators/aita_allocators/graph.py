@@ -19,7 +19,8 @@ profiles themselves are in :mod:`aita_allocators.ros.qos`; this module imports n
 | /nest/ready | aita_msgs/NestReady (the nest's PID) | nest -> world | reliable + transient local, depth 1 |
 
 Per step the data plane moves one sensing message, one RobotStatuses per robot process and
-one radio delivery: a robot's assignment travels in its status, each robot node computes its
+one radio delivery, statuses in both as a StatusRows table (flat arrays, a row per robot): a
+robot's assignment travels in its status, each robot node computes its
 own, and the robots one process hosts send theirs together and share one subscription to each
 batched topic (each robot reads its own row). Messages between processes, not nodes, are what
 a step costs (about 50-150 us of CPU each here against 11 us within a process).

@@ -36,7 +36,7 @@ from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscri
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.seal import Opener, Sealer, load_run_key
 from aita_allocators.ros.status_rows import MalformedRows
-from aita_allocators.ros.validate import Rejections, delivery_problem, sensing_problem
+from aita_allocators.ros.validate import Rejections, delivery_problem, rows_problem, sensing_problem
 from aita_allocators.run_config import RunConfig, run_config_from_mapping
 from aita_msgs.msg import RadioDelivery, RobotStatuses, WorldSensing
 from aita_msgs.srv import Report
@@ -199,6 +199,7 @@ class RobotGroup:
         self.host = host
         host.group = self  # the group lives as long as its host node
         self.robots = [node.robot for node in self.nodes]
+        self.robot_ids = np.array(self.robots, np.int64)
         self.pending: dict[int, dict[int, Answer]] = {}
         # What a robot that broadcasts nothing this step sends (no gossip entries).
         self.silent = Packets(sender=np.zeros(1, np.int64), task=np.full((1, self.roster), -1, np.int8),
@@ -279,15 +280,21 @@ class RobotGroup:
             self.rejected.drop(graph.DELIVERY, str(error))
             return
         packet = np.asarray(msg.packet, np.int64)
-        # The broadcasts were sent at the step before the delivery's.
-        problem = delivery_problem(packet, rows, self.roster, int(msg.step) - 1)
+        problem = delivery_problem(packet, len(rows), self.roster)
+        if problem is None:
+            # Only the broadcasts this process's robots received are read (and checked): the
+            # others, most of a large swarm's delivery, are some other process's.
+            received = packet[self.robot_ids]
+            used = np.unique(received[received >= 0])
+            rows = status_rows.take(rows, used)
+            # The broadcasts were sent at the step before the delivery's.
+            problem = rows_problem(rows, self.roster, int(msg.step) - 1)
         if problem is not None:
             self.rejected.drop(graph.DELIVERY, problem)
             return
         packets = status_rows.packets_of(rows, self.roster, self.host.allocator.data_width)
-        for node in self.nodes:
-            row = int(packet[node.robot])
-            node.take_packet(int(msg.step), packets.rows(row) if row >= 0 else None)
+        for node, row in zip(self.nodes, np.searchsorted(used, received).tolist()):
+            node.take_packet(int(msg.step), packets.rows(row) if packet[node.robot] >= 0 else None)
 
 
 @dataclass(frozen=True)

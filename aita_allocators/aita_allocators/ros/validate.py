@@ -74,15 +74,14 @@ def rows_problem(rows: StatusTable, roster: int, step: int) -> str | None:
     return None
 
 
-def delivery_problem(packet: np.ndarray, rows: StatusTable, roster: int, sent_at: int) -> str | None:
-    """The radio's delivery: one entry per receiver pointing at a delivered broadcast (or -1),
-    the broadcasts valid rows of step ``sent_at``, each from a different sender."""
+def delivery_problem(packet: np.ndarray, delivered: int, roster: int) -> str | None:
+    """The radio's delivery: one entry per receiver pointing at one of the ``delivered``
+    broadcasts, or -1 (the broadcasts a receiver reads are checked with :func:`rows_problem`)."""
     if packet.shape[0] != roster:
         return "packet array of the wrong length for the roster"
-    if packet.shape[0] and (packet.min() < -1 or packet.max() >= len(rows)):
+    if packet.shape[0] and (packet.min() < -1 or packet.max() >= delivered):
         return "packet index outside the delivered broadcasts"
-    problem = rows_problem(rows, roster, sent_at)
-    return None if problem is None else f"broadcasts: {problem}"
+    return None
 
 
 _ROBOT_ARRAYS = ("robot_x", "robot_y", "robot_theta", "robot_task", "robot_state", "robot_carrying", "robot_active",

@@ -44,7 +44,7 @@ def test_what_the_system_sends_is_accepted() -> None:
     assert rows_problem(good_rows(robots=(3, 7)), ROSTER, 5) is None
     assert report_problem(Report.Request(step=7, robot_id=0, task=2, state=3), ROSTER, 7) is None
     assert sensing_problem(good_sensing(), ROSTER) is None
-    assert delivery_problem(np.array([-1, 0] + [-1] * (ROSTER - 2)), good_rows(), ROSTER, 5) is None
+    assert delivery_problem(np.array([-1, 0] + [-1] * (ROSTER - 2)), 1, ROSTER) is None
 
 
 def test_forgeries_are_named() -> None:
@@ -67,10 +67,9 @@ def test_forgeries_are_named() -> None:
     nan = good_sensing()
     nan.theta[4] = math.inf
     assert "finite" in sensing_problem(nan, ROSTER)
-    assert "length" in delivery_problem(np.array([-1] * 3), good_rows(), ROSTER, 5)
-    assert "outside" in delivery_problem(np.array([1] + [-1] * (ROSTER - 1)), good_rows(), ROSTER, 5)
-    assert "twice" in delivery_problem(np.array([0, 1] + [-1] * (ROSTER - 2)),
-                                       status_rows.concat([good_rows(), good_rows()]), ROSTER, 5)
+    assert "length" in delivery_problem(np.array([-1] * 3), 1, ROSTER)
+    assert "outside" in delivery_problem(np.array([1] + [-1] * (ROSTER - 1)), 1, ROSTER)
+    assert "outside" in delivery_problem(np.array([-2] + [-1] * (ROSTER - 1)), 1, ROSTER)
 
 
 @settings(max_examples=300, deadline=None)
