@@ -54,6 +54,7 @@ class RecorderNode(Node):
         self.dt_ns = int(round(exp.run.dt * 1e9))
         self.robot_radius = exp.world.robot.radius
         self.arena = Arena.from_params(exp.world.arena)
+        self.cloud = viewers.ResourceCloud()
         self.status_every = exp.record.status_every
         topics = graph.recorded_topics(exp.run.robots, uses_nest(exp.run.allocator))
         from aita_allocators.algorithms import available
@@ -141,7 +142,7 @@ class RecorderNode(Node):
         Foxglove or RViz shows the arena; the in-process recorder writes the same)."""
         from rclpy.serialization import serialize_message
 
-        poses, markers = viewers.from_snapshot(snapshot, self.dt_ns / 1e9, self.robot_radius, self.arena)
+        poses, markers = viewers.from_snapshot(snapshot, self.dt_ns / 1e9, self.robot_radius, self.arena, self.cloud)
         step = int(snapshot.step)
         self._write(graph.POSES, step, serialize_message(poses), True)
         self._write(graph.MARKERS, step, serialize_message(markers), True)
@@ -153,7 +154,7 @@ class RecorderNode(Node):
         step = step_of(data)
         if self.closed or step % self.status_every:
             return
-        from rclpy.serialization import deserialize_message, serialize_message
+        from rclpy.serialization import deserialize_message
 
         try:
             rows = status_rows.table_of(deserialize_message(data, self.statuses_cls).statuses)
@@ -165,10 +166,10 @@ class RecorderNode(Node):
         if problem is not None:
             self.rejected.drop(graph.STATUSES, problem)
             return
-        for row in np.flatnonzero(rows.live).tolist():  # a robot out of the arena broadcasts nothing
-            robot = int(rows.robot_id[row])
-            self._write(graph.status_topic(robot), step, serialize_message(status_rows.status_message(rows, row, step)),
-                        True)
+        if not rows.live.all():
+            rows = status_rows.take(rows, np.flatnonzero(rows.live))  # a robot out of the arena broadcasts nothing
+        for robot, data in status_rows.serialized_statuses(rows, step):
+            self._write(graph.status_topic(robot), step, data, True)
 
     def _on_finished(self, msg: Any) -> None:
         self.final_step = int(msg.step)

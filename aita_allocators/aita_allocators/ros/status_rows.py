@@ -205,10 +205,31 @@ def packets_of(rows: StatusTable, roster: int, data_width: int) -> Packets:
 
 def status_message(rows: StatusTable, row: int, step: int) -> RobotStatus:
     """Row ``row`` as the robot's own ``RobotStatus`` of ``step`` (what the bag keeps)."""
-    lo, hi = int(rows.offsets[row]), int(rows.offsets[row + 1])
-    msg = RobotStatus(step=step, robot_id=int(rows.robot_id[row]), live=bool(rows.live[row]),
-                      task=int(rows.task[row]), state=int(rows.state[row]), go_home=bool(rows.go_home[row]),
-                      carrying=bool(rows.carrying[row]))
+    msg = RobotStatus()
+    offsets = rows.offsets
+    _fill(msg, rows, row, int(offsets[row]), int(offsets[row + 1]), step)
+    return msg
+
+
+def serialized_statuses(rows: StatusTable, step: int) -> list[tuple[int, bytes]]:
+    """Every row as its robot's serialised ``RobotStatus`` of ``step``: (robot, CDR bytes).
+    One message object is filled and serialised row after row (building one per row cost
+    more than serialising it)."""
+    from rclpy.serialization import serialize_message
+
+    msg = RobotStatus()
+    offsets = rows.offsets.tolist()
+    out = []
+    for row in range(len(rows)):
+        _fill(msg, rows, row, offsets[row], offsets[row + 1], step)
+        out.append((int(rows.robot_id[row]), serialize_message(msg)))
+    return out
+
+
+def _fill(msg: RobotStatus, rows: StatusTable, row: int, lo: int, hi: int, step: int) -> None:
+    msg.step, msg.robot_id, msg.live = step, int(rows.robot_id[row]), bool(rows.live[row])
+    msg.task, msg.state, msg.go_home = int(rows.task[row]), int(rows.state[row]), bool(rows.go_home[row])
+    msg.carrying = bool(rows.carrying[row])
     msg.pose.x, msg.pose.y, msg.pose.theta = (float(v) for v in rows.pose[row])
     msg.work_done = rows.work_done[row].astype(np.uint32)
     msg.demand_belief = rows.demand_belief[row].astype(np.float64)
@@ -218,4 +239,3 @@ def status_message(rows: StatusTable, row: int, step: int) -> RobotStatus:
     msg.known_states = sequence("B", rows.known_states[lo:hi], np.uint8)
     msg.known_work = sequence("I", rows.known_work[lo:hi], np.uint32)
     msg.known_heard_step = sequence("I", rows.known_heard_step[lo:hi], np.uint32)
-    return msg

@@ -27,6 +27,7 @@ class StepRecorder:
         self.dt = exp.run.dt
         self.uses_nest = uses_nest(exp.run.allocator)
         self.bag = BagWriter(path, topics.recorded_topics(exp.run.robots, self.uses_nest))
+        self.cloud = viewers.ResourceCloud()
 
     def __enter__(self) -> StepRecorder:
         self.bag.__enter__()
@@ -48,7 +49,8 @@ class StepRecorder:
             snapshot = messages.snapshot(world.state, self.dt)
             self._write(topics.SNAPSHOT, step, snapshot)
             # As the ROS recorder does: the viewers' poses and markers, built from the snapshot.
-            poses, markers = viewers.from_snapshot(snapshot, self.dt, self.exp.world.robot.radius, world.arena)
+            poses, markers = viewers.from_snapshot(snapshot, self.dt, self.exp.world.robot.radius, world.arena,
+                                                   self.cloud)
             self._write(topics.POSES, step, poses)
             self._write(topics.MARKERS, step, markers)
 
@@ -67,8 +69,9 @@ class StepRecorder:
                                  packets.rows_at(robots) if len(packets) else packets,
                                  np.stack([s.pos[robots, 0], s.pos[robots, 1], s.heading[robots]], axis=1),
                                  s.carrying[robots] >= 0, s.work[robots])
-        for row, robot in enumerate(robots.tolist()):
-            self._write(topics.status_topic(robot), step, status_rows.status_message(rows, row, step))
+        stamp = messages.stamp_ns(step, self.dt)
+        for robot, data in status_rows.serialized_statuses(rows, step):
+            self.bag.write(topics.status_topic(robot), stamp, data)
 
     def nest(self, step: int, demand: np.ndarray, supply: np.ndarray) -> None:
         """The nest's view (CAITA), at the status decimation."""

@@ -35,10 +35,10 @@ def _colour(colour: str, alpha: float = 1.0) -> ColorRGBA:
 
 def poses_and_markers(step: int, dt: float, robot_radius: float, x: np.ndarray, y: np.ndarray, theta: np.ndarray,
                       task: np.ndarray, state: np.ndarray, active: np.ndarray, arena: Arena | None = None,
-                      resources: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
-                      ) -> tuple[PoseArray, MarkerArray]:
+                      resources: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+                      cloud: ResourceCloud | None = None) -> tuple[PoseArray, MarkerArray]:
     """Robot poses and markers at ``step``: robots always; the arena and the resources
-    (x, y, stage) when given."""
+    (x, y, stage) when given (through ``cloud``, which keeps them between calls, if given)."""
     poses = PoseArray()
     poses.header.frame_id = FRAME
     poses.header.stamp = messages.sim_time(step, dt)
@@ -58,7 +58,7 @@ def poses_and_markers(step: int, dt: float, robot_radius: float, x: np.ndarray, 
     if arena is not None:
         markers.markers.extend(_arena_markers(arena, poses.header))
     if resources is not None:
-        markers.markers.append(_resource_marker(*resources, header=poses.header))
+        markers.markers.append((cloud or ResourceCloud()).marker(*resources, header=poses.header))
     return poses, markers
 
 
@@ -81,21 +81,43 @@ def _arena_markers(arena: Arena, header: Any) -> list[Marker]:
     return out
 
 
-def _resource_marker(x: np.ndarray, y: np.ndarray, stage: np.ndarray, header: Any) -> Marker:
-    marker = Marker(id=0, type=Marker.POINTS, action=Marker.ADD, ns="resources", header=header)
-    marker.pose.orientation.w = 1.0
-    marker.scale.x = marker.scale.y = 0.04
-    palette = [_colour(c) for c in STAGE_COLOURS]
-    marker.points = [Point(x=float(px), y=float(py)) for px, py in zip(x, y)]
-    marker.colors = [palette[int(s)] for s in stage]
-    return marker
+class ResourceCloud:
+    """The resources' point cloud, kept from one snapshot to the next: only the resources
+    that moved or changed stage since the last call get new points (building all 2,000 Point
+    objects cost about 15 ms a snapshot; between two snapshots a few dozen change)."""
+
+    def __init__(self) -> None:
+        self.palette = [_colour(c) for c in STAGE_COLOURS]
+        self.last: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self.points: list[Point] = []
+        self.colors: list[ColorRGBA] = []
+
+    def marker(self, x: np.ndarray, y: np.ndarray, stage: np.ndarray, header: Any) -> Marker:
+        """The resources' marker (POINTS, coloured by stage) at these positions and stages."""
+        x, y, stage = np.asarray(x), np.asarray(y), np.asarray(stage)
+        if self.last is None or self.last[0].shape != x.shape:
+            changed = np.arange(x.shape[0])
+            self.points, self.colors = [Point()] * x.shape[0], [self.palette[0]] * x.shape[0]
+        else:
+            changed = np.flatnonzero((x != self.last[0]) | (y != self.last[1]) | (stage != self.last[2]))
+        for i, px, py, s in zip(changed.tolist(), x[changed].tolist(), y[changed].tolist(), stage[changed].tolist()):
+            self.points[i] = Point(x=float(px), y=float(py))
+            self.colors[i] = self.palette[int(s)]
+        self.last = (x.copy(), y.copy(), stage.copy())
+        marker = Marker(id=0, type=Marker.POINTS, action=Marker.ADD, ns="resources", header=header)
+        marker.pose.orientation.w = 1.0
+        marker.scale.x = marker.scale.y = 0.04
+        # Copies of the lists: a message already built keeps its own points.
+        marker.points, marker.colors = list(self.points), list(self.colors)
+        return marker
 
 
-def from_snapshot(snapshot: Any, dt: float, robot_radius: float, arena: Arena) -> tuple[PoseArray, MarkerArray]:
+def from_snapshot(snapshot: Any, dt: float, robot_radius: float, arena: Arena,
+                  cloud: ResourceCloud | None = None) -> tuple[PoseArray, MarkerArray]:
     """The viewers' messages of a WorldSnapshot (what the bag shows beside each snapshot)."""
     return poses_and_markers(int(snapshot.step), dt, robot_radius, np.asarray(snapshot.robot_x),
                              np.asarray(snapshot.robot_y), np.asarray(snapshot.robot_theta),
                              np.asarray(snapshot.robot_task), np.asarray(snapshot.robot_state),
                              np.asarray(snapshot.robot_active, bool), arena,
                              (np.asarray(snapshot.resource_x), np.asarray(snapshot.resource_y),
-                              np.asarray(snapshot.resource_stage)))
+                              np.asarray(snapshot.resource_stage)), cloud)

@@ -48,7 +48,7 @@ from aita_sim.recording import messages
 from aita_sim.ros import control
 from aita_sim.ros.layout import robot_processes
 from aita_sim.ros.parameters import declared_experiment
-from aita_sim.ros.viewers import poses_and_markers
+from aita_sim.ros.viewers import ResourceCloud, poses_and_markers
 from aita_sim.schedule import NestEvent, Schedule
 from aita_sim.world.model import World
 
@@ -62,6 +62,7 @@ class WorldNode(Node):
         self.exp = exp
         self.schedule = Schedule(exp)
         self.viewer_every = exp.ros.viewer_every
+        self.cloud = ResourceCloud()
         self.n = exp.run.robots
         self.dt = exp.run.dt
         self.world = World(exp.world, self.n, CounterRandom(exp.run.seed))
@@ -291,7 +292,8 @@ class WorldNode(Node):
         resources = (s.res_pos[:, 0], s.res_pos[:, 1], s.res_stage) if s.step % self.exp.record.snapshot_every == 0 \
             else None
         poses, markers = poses_and_markers(s.step, self.dt, self.exp.world.robot.radius, s.pos[:, 0], s.pos[:, 1],
-                                           s.heading, s.task, s.state, self.world.live, self.world.arena, resources)
+                                           s.heading, s.task, s.state, self.world.live, self.world.arena, resources,
+                                           self.cloud)
         self.poses_pub.publish(poses)
         self.markers_pub.publish(markers)
 

@@ -76,6 +76,40 @@ def test_ros_run_equals_the_in_process_run(tmp_path: Path, allocator: str) -> No
     assert left_behind(before) == set()
 
 
+def _bag_messages(bag: Path) -> dict[tuple[str, int], list[bytes]]:
+    """Every message of a bag by (topic, stamp), its CDR bytes with the padding zeroed (Fast CDR
+    leaves padding bytes as it finds them: decoded and encoded again by rosbags)."""
+    from rosbags.rosbag2 import Reader
+
+    from aita_sim.recording.bag import typestore
+
+    store = typestore()
+    out: dict[tuple[str, int], list[bytes]] = {}
+    with Reader(bag) as reader:
+        for connection, stamp, data in reader.messages():
+            message = store.deserialize_cdr(data, connection.msgtype)
+            out.setdefault((connection.topic, stamp), []).append(bytes(store.serialize_cdr(message,
+                                                                                          connection.msgtype)))
+    return out
+
+
+@pytest.mark.parametrize("allocator", ["daita", "psi"])
+def test_both_recorders_write_the_same_bytes(tmp_path: Path, allocator: str) -> None:
+    """The ROS recorder (raw bytes from the nodes, statuses from their rows) and the in-process
+    recorder write byte for byte the same messages at the same stamps, on every topic."""
+    args = [*SHORT, "--allocator", allocator, "--set", "record.status_every=5", "--set", "record.snapshot_every=25"]
+    ros = aita("run", "--engine", "ros", *args, "--out", str(tmp_path / "ros"))
+    assert ros.returncode == 0, ros.stderr[-3000:]
+    inproc = aita("run", "--engine", "inproc", *args, "--out", str(tmp_path / "inproc"))
+    assert inproc.returncode == 0, inproc.stderr[-3000:]
+    a, b = _bag_messages(tmp_path / "ros" / "bag"), _bag_messages(tmp_path / "inproc" / "bag")
+    assert set(a) == set(b)
+    topics = {topic for topic, _ in a}
+    assert {"/robot_0/status", "/world/markers", "/world/snapshot", "/radio/stats", "/clock"} <= topics
+    different = sorted(key for key in a if sorted(a[key]) != sorted(b[key]))
+    assert different == [], different[:5]
+
+
 @pytest.mark.parametrize("allocator", ["caita", "daita", "gta", "psi", "rnd", "threshold"])
 def test_the_thesis_profile_runs_alike_in_both_engines(tmp_path: Path, allocator: str) -> None:
     """configs/thesis_code.yaml (holds, waits, random walks, own-status gossip, ...): long
