@@ -41,6 +41,9 @@ class RunSeries:
     radio_steps: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))  # [R, step + 5 counts]
 
 
+_SUMMARY_TOPICS = {topics.DEMAND_SUPPLY, topics.RADIO_STATS, topics.SNAPSHOT, topics.NEST_VIEW}
+
+
 def read_series(bag: Path) -> RunSeries:
     """Every series the summary needs, from a bag folder."""
     bag = Path(bag)
@@ -55,7 +58,9 @@ def read_series(bag: Path) -> RunSeries:
     final: Any = None
     try:
         with AnyReader([bag]) as reader:
-            for connection, _, raw in reader.messages():
+            # Only the topics the summary reads (the viewers' markers are most of a bag's bytes).
+            wanted = [c for c in reader.connections if c.topic in _SUMMARY_TOPICS or _STATUS.match(c.topic)]
+            for connection, _, raw in reader.messages(connections=wanted):
                 msg: Any = reader.deserialize(raw, connection.msgtype)
                 topic = connection.topic
                 if topic == topics.DEMAND_SUPPLY:
