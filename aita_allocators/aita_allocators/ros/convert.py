@@ -55,14 +55,15 @@ def sensed_rows(msg: WorldSensing, robots: list[int]) -> list[Sensed]:
                    pose=(x[r], y[r], theta[r]), work=work[r], nest_down=down) for r in robots]
 
 
-def observation(seen: Sensed, packet: Packets | None, reply: Report.Response | None, roster: int,
-                data_width: int) -> Observation:
+def observation(seen: Sensed, packet: Packets | None, reply: Report.Response | None, nothing: Inbox) -> Observation:
     """One robot's observation of a step, as a batch of one (``packet``: the one broadcast the
-    radio delivered to it, or None)."""
+    radio delivered to it, or None: then the inbox is ``nothing``, the robot's empty inbox)."""
     ids = np.array([seen.robot], np.int64)
-    box = Inbox(packet=_FIRST, packets=packet) if packet is not None else Inbox.nothing(1, roster, data_width)
-    nest = NestReply.nothing(1)
-    if reply is not None and reply.delivered:
+    box = Inbox(packet=_FIRST, packets=packet) if packet is not None else nothing
+    if reply is None or not reply.delivered:
+        nest = _NO_REPLY
+    else:
+        nest = NestReply.nothing(1)
         nest.delivered[0] = True
         nest.task[0], nest.state[0] = reply.task, reply.state
         nest.potential[0] = np.asarray(reply.potentials, np.int16)
@@ -71,8 +72,10 @@ def observation(seen: Sensed, packet: Packets | None, reply: Report.Response | N
                        inbox=box, reply=nest, active=np.array([seen.live]))
 
 
-# A batch of one's inbox row pointing at its one packet (never written to).
+# Read by every observation of a batch of one (allocators never write to an observation):
+# the inbox row pointing at its one packet, and no reply.
 _FIRST = np.zeros(1, np.int64)
+_NO_REPLY = NestReply.nothing(1)
 _DUMP = int(WorldSensing.AREA_DUMP)
 
 

@@ -28,7 +28,7 @@ from rclpy.node import Node
 
 from aita_allocators import graph
 from aita_allocators.algorithms import create, uses_nest
-from aita_allocators.core.interface import Context, Decision, Packets
+from aita_allocators.core.interface import Context, Decision, Inbox, Packets
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import convert, qos, status_rows
 from aita_allocators.ros.convert import Sensed
@@ -57,6 +57,7 @@ class RobotNode(Node):
         self.allocator = create(exp.run.allocator, exp.allocator_params, context)
         self.state = self.allocator.initial_state(np.array([self.robot], np.int64))
         self.talks = self.allocator.broadcasts
+        self.nothing = Inbox.nothing(1, self.roster, self.allocator.data_width)  # an empty inbox, read-only
         self.sensing: dict[int, Sensed] = {}
         self.inbox: dict[int, Packets | None] = {}
         self.reply: Report.Response | None = None
@@ -121,7 +122,7 @@ class RobotNode(Node):
         seen = self.sensing.pop(step)
         packet = self.inbox.pop(step, None)
         self.done_step = step
-        obs = convert.observation(seen, packet, self.reply, self.roster, self.allocator.data_width)
+        obs = convert.observation(seen, packet, self.reply, self.nothing)
         self.reply = None
         self.state, decision = self.allocator.step(self.state, obs)
         packets = self.allocator.packets(self.state) if self.talks and seen.live else None
@@ -238,10 +239,12 @@ class RobotGroup:
         """Collect a node's status; send the step's statuses once every node has answered
         (a step some node skipped, being late, goes out as it is when a newer one starts)."""
         step = status.step
-        self.pending.setdefault(step, {})[status.robot] = status
-        for old in sorted(k for k in self.pending if k < step):
-            self._send(old)
-        if len(self.pending[step]) == len(self.nodes):
+        answers = self.pending.setdefault(step, {})
+        answers[status.robot] = status
+        if len(self.pending) > 1:
+            for old in sorted(k for k in self.pending if k < step):
+                self._send(old)
+        if len(answers) == len(self.nodes):
             self._send(step)
 
     def _send(self, step: int) -> None:
