@@ -9,6 +9,7 @@ import math
 from collections import Counter
 from typing import Any
 
+import numba as nb
 import numpy as np
 
 from aita_allocators.core.vocabulary import N_STATES, N_TASKS, NO_TASK
@@ -54,24 +55,50 @@ def rows_problem(rows: StatusTable, roster: int, step: int) -> str | None:
     """Rows as broadcasts of ``step``: robots of the roster, each once; task and state in
     range; finite poses; gossip naming robots of the roster, each once per row, with tasks
     and states in range, heard no later than ``step``. None when acceptable."""
-    if len(rows) and (rows.robot_id.max() >= roster or np.unique(rows.robot_id).shape[0] != len(rows)):
-        return "robot_id not in the roster, or twice"
-    if ((rows.task < NO_TASK) | (rows.task >= N_TASKS) | (rows.state < 0) | (rows.state >= N_STATES)).any():
-        return "task or state out of range"
-    if not np.isfinite(rows.pose).all():
-        return "pose not finite"
-    if rows.known_ids.shape[0]:
-        if rows.known_ids.max() >= roster:
-            return "gossip names robots outside the roster"
-        pairs = rows.entry_row * roster + rows.known_ids
-        if np.unique(pairs).shape[0] != pairs.shape[0]:
-            return "gossip names a robot twice"
-        if ((rows.known_tasks < NO_TASK) | (rows.known_tasks >= N_TASKS) | (rows.known_states < 0)
-                | (rows.known_states >= N_STATES)).any():
-            return "gossip task or state out of range"
-        if rows.known_heard_step.max() > step:
-            return "gossip heard in the future"
-    return None
+    code = _check_rows(rows.robot_id, rows.task, rows.state, rows.pose, rows.known_count, rows.known_ids,
+                       rows.known_tasks, rows.known_states, rows.known_heard_step, roster, step, N_TASKS, N_STATES)
+    return _ROW_PROBLEMS[code]
+
+
+_ROW_PROBLEMS = (None, "robot_id not in the roster, or twice", "task or state out of range", "pose not finite",
+                 "gossip names robots outside the roster", "gossip names a robot twice",
+                 "gossip task or state out of range", "gossip heard in the future")
+
+
+@nb.njit(cache=True)
+def _check_rows(robot_id: np.ndarray, task: np.ndarray, state: np.ndarray, pose: np.ndarray, count: np.ndarray,
+                ids: np.ndarray, tasks: np.ndarray, states: np.ndarray, heard: np.ndarray, roster: int, step: int,
+                n_tasks: int, n_states: int) -> int:
+    """The first problem of the rows, as an index into ``_ROW_PROBLEMS`` (0: none), in one
+    compiled pass (every process checks every statuses message it reads, every step)."""
+    seen = np.zeros(roster, np.bool_)
+    for r in range(robot_id.shape[0]):
+        if robot_id[r] < 0 or robot_id[r] >= roster or seen[robot_id[r]]:
+            return 1
+        seen[robot_id[r]] = True
+    for r in range(robot_id.shape[0]):
+        if task[r] < NO_TASK or task[r] >= n_tasks or state[r] < 0 or state[r] >= n_states:
+            return 2
+        for k in range(pose.shape[1]):
+            if not np.isfinite(pose[r, k]):
+                return 3
+    entry = 0
+    for r in range(robot_id.shape[0]):
+        seen[:] = False
+        for _ in range(count[r]):
+            j = ids[entry]
+            if j < 0 or j >= roster:
+                return 4
+            if seen[j]:
+                return 5
+            seen[j] = True
+            entry += 1
+    for e in range(ids.shape[0]):
+        if tasks[e] < NO_TASK or tasks[e] >= n_tasks or states[e] < 0 or states[e] >= n_states:
+            return 6
+        if heard[e] > step:
+            return 7
+    return 0
 
 
 def delivery_problem(packet: np.ndarray, delivered: int, roster: int) -> str | None:
