@@ -43,11 +43,10 @@ class Packets:
     def __len__(self) -> int:
         return int(self.sender.shape[0])
 
-    def rows(self, start: int, stop: int | None = None) -> Packets:
-        """Rows ``start`` to ``stop`` (default: row ``start`` alone), as views."""
-        end = start + 1 if stop is None else stop
-        return Packets(sender=self.sender[start:end], task=self.task[start:end], state=self.state[start:end],
-                       work=self.work[start:end], heard=self.heard[start:end], data=self.data[start:end])
+    def row(self, i: int) -> Packets:
+        """Row ``i`` alone, as views."""
+        return Packets(sender=self.sender[i:i + 1], task=self.task[i:i + 1], state=self.state[i:i + 1],
+                       work=self.work[i:i + 1], heard=self.heard[i:i + 1], data=self.data[i:i + 1])
 
     def copy(self) -> Packets:
         """A copy that later changes to the source (an allocator's table) do not reach."""

@@ -40,11 +40,6 @@ class Sensed:
     nest_down: bool
 
 
-def sensed(msg: WorldSensing, robot: int) -> Sensed:
-    """Robot ``robot``'s row of the world's sensing."""
-    return sensed_rows(msg, [robot])[0]
-
-
 def sensed_rows(msg: WorldSensing, robots: list[int]) -> list[Sensed]:
     """The rows of ``robots`` (a robot process's), the message read once for all of them."""
     step, down = int(msg.step), bool(msg.nest_down)

@@ -50,7 +50,6 @@ class RobotNode(Node):
         self.declare_parameter("robot_id", robot)
         self.declare_parameter("config_file", config_file)
         self.robot = int(self.get_parameter("robot_id").value)
-        self.ids = np.array([self.robot], np.int64)
         self.roster = exp.run.robots
         context = Context(roster=self.roster, demand=exp.demand, gone_after=exp.run.gone_after,
                           rng=CounterRandom(exp.run.seed))
@@ -297,7 +296,7 @@ class RobotGroup:
             return
         packets = status_rows.packets_of(rows, self.roster, self.host.allocator.data_width)
         for node, row in zip(self.nodes, np.searchsorted(used, received).tolist()):
-            node.take_packet(int(msg.step), packets.rows(row) if packet[node.robot] >= 0 else None)
+            node.take_packet(int(msg.step), packets.row(row) if packet[node.robot] >= 0 else None)
 
 
 @dataclass(frozen=True)

@@ -7,8 +7,8 @@ copies where one nested message per robot cost ~40 us each to build and as much 
 
 :class:`StatusTable` is the rows as numpy arrays; :func:`table` builds rows from a batch's
 decision and broadcasts, :func:`rows_message` / :func:`table_of` convert to and from the
-message, :func:`packets_of` rebuilds the allocators' :class:`Packets`, :func:`status_message`
-makes one row the bag's ``RobotStatus``.
+message, :func:`packets_of` rebuilds the allocators' :class:`Packets`, :func:`serialized_statuses`
+makes each row the bag's ``RobotStatus``.
 """
 from __future__ import annotations
 
@@ -99,14 +99,7 @@ def table(robots: np.ndarray, live: np.ndarray, decision: Decision, packets: Pac
 
 def empty() -> StatusTable:
     """A table without rows."""
-    none = np.zeros(0, np.int64)
-    return take(StatusTable(robot_id=none, live=none.astype(bool), task=none.astype(np.int8),
-                            state=none.astype(np.int8), go_home=none.astype(bool), pose=np.zeros((0, 3)),
-                            carrying=none.astype(bool), work_done=np.zeros((0, N_TASKS), np.uint32),
-                            demand_belief=np.zeros((0, N_TASKS)), allocator_data=np.zeros((0, DATA_SLOTS)),
-                            known_count=none, known_ids=none, known_tasks=none.astype(np.int8),
-                            known_states=none.astype(np.int8), known_work=np.zeros((0, N_TASKS), np.uint32),
-                            known_heard_step=none), none)
+    return table_of(StatusRows())
 
 
 def concat(tables: list[StatusTable]) -> StatusTable:
@@ -154,10 +147,6 @@ def rows_message(rows: StatusTable) -> StatusRows:
     return msg
 
 
-def _array(values: object, dtype: type) -> np.ndarray:
-    return np.asarray(values, dtype)
-
-
 def table_of(msg: StatusRows) -> StatusTable:
     """The table of a ``StatusRows`` message (raises :class:`MalformedRows` when its arrays'
     lengths do not agree)."""
@@ -168,25 +157,25 @@ def table_of(msg: StatusRows) -> StatusTable:
     if len(msg.work_done) != N_TASKS * r or len(msg.demand_belief) != N_TASKS * r \
             or len(msg.allocator_data) != DATA_SLOTS * r:
         raise MalformedRows("work, belief or data arrays of the wrong length")
-    count = _array(msg.known_count, np.int64)
+    count = np.asarray(msg.known_count, np.int64)
     k = int(count.sum())
     if any(len(v) != k for v in (msg.known_ids, msg.known_tasks, msg.known_states, msg.known_heard_step)) \
             or len(msg.known_work) != N_TASKS * k:
         raise MalformedRows("gossip arrays of different lengths")
-    return StatusTable(robot_id=_array(msg.robot_id, np.int64), live=_array(msg.live, bool),
-                       task=_array(msg.task, np.int8), state=_array(msg.state, np.uint8).astype(np.int8),
-                       go_home=_array(msg.go_home, bool), pose=np.stack([_array(msg.x, np.float64),
-                                                                        _array(msg.y, np.float64),
-                                                                        _array(msg.theta, np.float64)], axis=1),
-                       carrying=_array(msg.carrying, bool),
-                       work_done=_array(msg.work_done, np.uint32).reshape(r, N_TASKS),
-                       demand_belief=_array(msg.demand_belief, np.float64).reshape(r, N_TASKS),
-                       allocator_data=_array(msg.allocator_data, np.float64).reshape(r, DATA_SLOTS),
-                       known_count=count, known_ids=_array(msg.known_ids, np.int64),
-                       known_tasks=_array(msg.known_tasks, np.int8),
-                       known_states=_array(msg.known_states, np.uint8).astype(np.int8),
-                       known_work=_array(msg.known_work, np.uint32).reshape(k, N_TASKS),
-                       known_heard_step=_array(msg.known_heard_step, np.int64))
+    return StatusTable(robot_id=np.asarray(msg.robot_id, np.int64), live=np.asarray(msg.live, bool),
+                       task=np.asarray(msg.task, np.int8), state=np.asarray(msg.state, np.uint8).astype(np.int8),
+                       go_home=np.asarray(msg.go_home, bool), pose=np.stack([np.asarray(msg.x, np.float64),
+                                                                        np.asarray(msg.y, np.float64),
+                                                                        np.asarray(msg.theta, np.float64)], axis=1),
+                       carrying=np.asarray(msg.carrying, bool),
+                       work_done=np.asarray(msg.work_done, np.uint32).reshape(r, N_TASKS),
+                       demand_belief=np.asarray(msg.demand_belief, np.float64).reshape(r, N_TASKS),
+                       allocator_data=np.asarray(msg.allocator_data, np.float64).reshape(r, DATA_SLOTS),
+                       known_count=count, known_ids=np.asarray(msg.known_ids, np.int64),
+                       known_tasks=np.asarray(msg.known_tasks, np.int8),
+                       known_states=np.asarray(msg.known_states, np.uint8).astype(np.int8),
+                       known_work=np.asarray(msg.known_work, np.uint32).reshape(k, N_TASKS),
+                       known_heard_step=np.asarray(msg.known_heard_step, np.int64))
 
 
 def packets_of(rows: StatusTable, roster: int, data_width: int) -> Packets:
@@ -201,14 +190,6 @@ def packets_of(rows: StatusTable, roster: int, data_width: int) -> Packets:
     packets.work[where] = rows.known_work
     packets.heard[where] = rows.known_heard_step
     return packets
-
-
-def status_message(rows: StatusTable, row: int, step: int) -> RobotStatus:
-    """Row ``row`` as the robot's own ``RobotStatus`` of ``step`` (what the bag keeps)."""
-    msg = RobotStatus()
-    offsets = rows.offsets
-    _fill(msg, rows, row, int(offsets[row]), int(offsets[row + 1]), step)
-    return msg
 
 
 def serialized_statuses(rows: StatusTable, step: int) -> list[tuple[int, bytes]]:

@@ -71,7 +71,9 @@ def test_taking_rows_keeps_each_rows_own_gossip(seed: int, robots: int, picks: l
 
 def test_a_row_is_the_robots_own_status() -> None:
     rows, packets = rows_of(3, 5, 1)
-    msg = deserialize_message(serialize_message(status_rows.status_message(rows, 2, 77)), RobotStatus)
+    robot, data = status_rows.serialized_statuses(rows, 77)[2]
+    msg = deserialize_message(data, RobotStatus)
+    assert robot == rows.robot_id[2]
     assert (msg.step, msg.robot_id, msg.task, msg.state) == (77, rows.robot_id[2], rows.task[2], rows.state[2])
     assert (msg.live, msg.go_home, msg.carrying) == (rows.live[2], rows.go_home[2], rows.carrying[2])
     assert (msg.pose.x, msg.pose.y, msg.pose.theta) == tuple(rows.pose[2])
