@@ -20,6 +20,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/WorldSnapshot.msg"
   "msg/WorldStep.msg"
   "msg/NestReady.msg"
+  "msg/RecorderReady.msg"
   "srv/Report.srv"
   DEPENDENCIES builtin_interfaces geometry_msgs
 )

@@ -17,6 +17,7 @@ profiles themselves are in :mod:`aita_allocators.ros.qos`; this module imports n
 | /world/markers | visualization_msgs/MarkerArray | world -> viewers; bag: beside each snapshot | best effort, depth 1 |
 | /nest/report (service) | aita_msgs/srv/Report | robots -> nest | services default |
 | /nest/ready | aita_msgs/NestReady (the nest's PID) | nest -> world | reliable + transient local, depth 1 |
+| /recorder/ready | aita_msgs/RecorderReady | recorder -> world | reliable + transient local, depth 1 |
 
 Per step the data plane moves one sensing message, one RobotStatuses per robot process and
 one radio delivery, statuses in both as a StatusRows table (flat arrays, a row per robot): a
@@ -56,6 +57,9 @@ REPORT_SERVICE = "/nest/report"
 # A nest process announces here (its PID) once every robot's client has found its service;
 # the world waits for a new PID after a respawn.
 NEST_READY = "/nest/ready"
+# The recorder announces here once its readers have matched every publisher it records; the
+# world's first step waits for it (a reader matched after a sample was sent never gets it).
+RECORDER_READY = "/recorder/ready"
 
 CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
 SNAPSHOT_TYPE = "aita_msgs/msg/WorldSnapshot"

@@ -71,7 +71,10 @@ class NestNode(Node):
         if self.step_sub is None and self.stats_pub.get_subscription_count() >= 1 and viewed:
             self.step_sub = subscribe_sealed(self, WorldSensing, graph.SENSING, self._on_step, qos.LOCKSTEP, self.key,
                                              self.rejected)
-        if self.step_sub is not None and self.count_clients(graph.REPORT_SERVICE) >= self.clients_needed:
+        # Announced once its own reader hears the world too (a reader matched after the first
+        # step went out would start at the second), and every robot's client found the service.
+        if self.step_sub is not None and self.step_sub.get_publisher_count() >= 1 \
+                and self.count_clients(graph.REPORT_SERVICE) >= self.clients_needed:
             self._announce()
             self._timer.cancel()
             # Announce again every second: a flood on /nest/ready must not hide this nest for good.

@@ -9,10 +9,16 @@ robot processes' RobotStatuses of those steps are opened and each live robot's r
 its own /robot_<i>/status as a RobotStatus, as the in-process engine writes it.
 The bag is finalised on SIGINT/SIGTERM, or by itself once the world has announced its last
 step and that step's demand/supply and snapshot are in.
+
+The recorder announces itself on /recorder/ready once each of its readers has matched every
+publisher of its topic, and the world takes its first step only then: a volatile reader
+that matches a writer after a sample went out never gets that sample, so without the
+announcement the first step's demand/supply could be missing from the bag.
 """
 from __future__ import annotations
 
 import collections
+import os
 import struct
 import sys
 from pathlib import Path
@@ -24,7 +30,7 @@ from rclpy.node import Node
 from aita_allocators import graph
 from aita_allocators.algorithms import uses_nest
 from aita_allocators.ros import qos, status_rows
-from aita_allocators.ros.pinning import fix_parameters, subscribe_sealed
+from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import message_class, node_main
 from aita_allocators.ros.seal import load_run_key
 from aita_allocators.ros.status_rows import MalformedRows
@@ -32,6 +38,7 @@ from aita_allocators.ros.validate import Rejections, rows_problem, snapshot_prob
 from aita_sim.recording import messages
 from aita_sim.recording.bag import BagWriter
 from aita_sim.ros import viewers
+from aita_sim.ros.layout import robot_processes
 from aita_sim.ros.parameters import declared_experiment
 from aita_sim.world.arena import Arena
 
@@ -79,16 +86,37 @@ class RecorderNode(Node):
         key = load_run_key(config_file)
         # Only the run's sealed topics are heard; /clock and the viewers' topics, which carry
         # no seal, are written from them (each step's clock with its demand/supply).
+        # Per subscription, the publishers it must have matched before the first step.
+        self.publishers_wanted: list[tuple[Any, int]] = []
         for topic, type_name in topics.items():
             if type_name != graph.STATUS_TYPE and topic not in graph.FROM_SNAPSHOT and topic != graph.CLOCK:
-                subscribe_sealed(self, message_class(type_name), topic, self._callback(topic, type_name),
-                                 qos.RECORDER, key, self.rejected, raw=True)
-        subscribe_sealed(self, self.statuses_cls, graph.STATUSES, self._on_statuses, qos.RECORDER, key, self.rejected,
-                         raw=True)
-        from aita_msgs.msg import WorldStep
+                subscription = subscribe_sealed(self, message_class(type_name), topic,
+                                                self._callback(topic, type_name), qos.RECORDER, key, self.rejected,
+                                                raw=True)
+                # The world's topics; the nest's view; the counts of the nest and the radio.
+                wanted = 1 + int(available()[exp.run.allocator].broadcasts) if topic == graph.RADIO_STATS else 1
+                self.publishers_wanted.append((subscription, wanted))
+        subscription = subscribe_sealed(self, self.statuses_cls, graph.STATUSES, self._on_statuses, qos.RECORDER, key,
+                                        self.rejected, raw=True)
+        self.publishers_wanted.append((subscription, len(robot_processes(exp))))
+        from aita_msgs.msg import RecorderReady, WorldStep
 
         subscribe_sealed(self, WorldStep, graph.FINISHED, self._on_finished, qos.LATCHED_READER, key, self.rejected)
+        self.ready_pub = SealedPublisher(self, RecorderReady, graph.RECORDER_READY, qos.LATCHED, key)
+        self.ready_msg = RecorderReady(step=0, pid=os.getpid())
+        self._ready_timer = self.create_timer(0.05, self._check_ready)
         fix_parameters(self, self.rejected)
+
+    def _check_ready(self) -> None:
+        """Announce the recorder once every reader has matched its publishers, then again
+        every second (a flood on /recorder/ready must not hide it for good)."""
+        if all(sub.get_publisher_count() >= wanted for sub, wanted in self.publishers_wanted):
+            self._ready_timer.cancel()
+            self._announce()
+            self.create_timer(1.0, self._announce)
+
+    def _announce(self) -> None:
+        self.ready_pub.publish(self.ready_msg)
 
     def _callback(self, topic: str, type_name: str) -> Any:
         once = type_name in (graph.DEMAND_SUPPLY_TYPE, graph.SNAPSHOT_TYPE)

@@ -23,7 +23,7 @@ BAG_FORMAT_KEY = "aita_bag_format"
 ROS_DISTRO = "jazzy"
 
 MSG_NAMES = ("Assignment", "RobotStatus", "StatusRows", "RobotStatuses", "WorldSensing", "RadioDelivery", "RadioStats",
-             "DemandSupply", "WorldSnapshot", "WorldStep", "NestReady")
+             "DemandSupply", "WorldSnapshot", "WorldStep", "NestReady", "RecorderReady")
 
 
 def _msg_dir() -> Path:

@@ -43,7 +43,7 @@ from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.seal import load_run_key
 from aita_allocators.ros.status_rows import MalformedRows
 from aita_allocators.ros.validate import Rejections, rows_problem
-from aita_msgs.msg import DemandSupply, NestReady, RobotStatuses, WorldSensing, WorldSnapshot, WorldStep
+from aita_msgs.msg import DemandSupply, NestReady, RecorderReady, RobotStatuses, WorldSensing, WorldSnapshot, WorldStep
 from aita_sim.recording import messages
 from aita_sim.ros import control
 from aita_sim.ros.layout import robot_processes
@@ -100,6 +100,9 @@ class WorldNode(Node):
         if self.uses_nest or self.faults.nest_down_at is not None:
             subscribe_sealed(self, NestReady, graph.NEST_READY, self._on_nest_ready, qos.LATCHED_READER, key,
                              self.rejected)
+        self.recorder_ready = False
+        subscribe_sealed(self, RecorderReady, graph.RECORDER_READY, self._on_recorder_ready, qos.LATCHED_READER, key,
+                         self.rejected)
         if self.faults.nest_down_at is not None:
             threading.Thread(target=self._read_control, daemon=True).start()
         self.started = False
@@ -121,11 +124,16 @@ class WorldNode(Node):
         ok &= self.sensing_pub.get_subscription_count() >= self.groups + int(self.talks) + 1
         # Under CAITA, the nest has announced that every robot's client found its service.
         ok &= self.nest_pid is not None or not self.uses_nest
+        # The recorder's readers hear every publisher (else the first step's messages may miss the bag).
+        ok &= self.recorder_ready
         return bool(ok)
 
     def _read_control(self) -> None:
         for line in sys.stdin:
             self.control.put(line.strip())
+
+    def _on_recorder_ready(self, msg: RecorderReady) -> None:
+        self.recorder_ready = True
 
     def _on_nest_ready(self, msg: NestReady) -> None:
         self.nest_pid = int(msg.pid)

@@ -31,7 +31,7 @@ def statuses(step: int = 3) -> bytes:
 def test_every_message_of_the_data_plane_is_sealed() -> None:
     names = {t.__name__ for t in sealed_types()}
     assert names == {"WorldSensing", "RobotStatuses", "RadioDelivery", "WorldSnapshot", "DemandSupply",
-                     "RadioStats", "WorldStep", "NestReady"}
+                     "RadioStats", "WorldStep", "NestReady", "RecorderReady"}
 
 
 @pytest.mark.parametrize("msg_type", sealed_types(), ids=lambda t: t.__name__)

@@ -248,7 +248,7 @@ class Forger:
         self.types = {graph.STATUSES: m.RobotStatuses, graph.SENSING: m.WorldSensing, graph.DELIVERY: m.RadioDelivery,
                       graph.SNAPSHOT: m.WorldSnapshot, graph.DEMAND_SUPPLY: m.DemandSupply,
                       graph.RADIO_STATS: m.RadioStats, graph.NEST_VIEW: m.DemandSupply, graph.FINISHED: m.WorldStep,
-                      graph.NEST_READY: m.NestReady, graph.CLOCK: Clock}
+                      graph.NEST_READY: m.NestReady, graph.RECORDER_READY: m.RecorderReady, graph.CLOCK: Clock}
         self.pubs = {topic: self.node.create_publisher(cls, topic, q) for topic, cls in self.types.items()}
         self.step = 0
         self.real: dict[str, bytes] = {}
@@ -301,6 +301,7 @@ class Forger:
         self.pubs[g.RADIO_STATS].publish(m.RadioStats(step=k, sent=1000, delivered=1000))
         self.pubs[g.FINISHED].publish(m.WorldStep(step=k))
         self.pubs[g.NEST_READY].publish(m.NestReady(pid=os.getpid() + self.sent))
+        self.pubs[g.RECORDER_READY].publish(m.RecorderReady(pid=os.getpid()))
         self.pubs[g.CLOCK].publish(self.types[g.CLOCK]())
         for topic, data in self.real.items():
             self.pubs[topic].publish(data)  # a replayed copy
@@ -364,7 +365,7 @@ def test_forged_and_replayed_messages_leave_the_run_as_it_was(tmp_path: Path, al
         assert a[key] == b[key], (key, a[key], b[key])
     rejected = a["rejected"]
     expected = {graph.STATUSES, graph.SENSING, graph.SNAPSHOT, graph.DEMAND_SUPPLY, graph.RADIO_STATS,
-                graph.FINISHED, "/world/set_parameters"}
+                graph.FINISHED, graph.RECORDER_READY, "/world/set_parameters"}
     expected |= {graph.DELIVERY} if allocator == "daita" else {graph.NEST_READY, graph.NEST_VIEW,
                                                                 graph.REPORT_SERVICE}
     assert expected <= set(rejected), rejected
