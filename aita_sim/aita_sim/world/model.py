@@ -16,9 +16,10 @@ import numpy as np
 
 from aita_allocators.core.random import CounterRandom, Stream
 from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, TASK_NAMES, is_working
-from aita_sim.world import draws, navigation, resources
+from aita_sim.world import draws, kernel
 from aita_sim.world.arena import DUMP, FORAGE, Arena
 from aita_sim.world.geometry import Box, areas_of
+from aita_sim.world.kernel import StepParams
 from aita_sim.world.navigation import GoalParams
 from aita_sim.world.params import WorldParams
 from aita_sim.world.resources import DUMPED, IN_TRANSIT, PROCESSED, RAW  # noqa: F401 (the stages live here too)
@@ -66,6 +67,14 @@ class World:
         self.arena = Arena.from_params(params.arena)
         self._drop_wait = np.asarray(params.stages.drop_wait, np.int64).reshape(N_TASKS, 2)
         self._pick_hold = np.asarray(params.stages.pick_hold, np.int64)
+        p, a = params.robot, self.arena
+        box = Box(a.half_width, a.half_height, a.areas)
+        goals = GoalParams(p.radius, p.waypoint_reached, p.waypoint_timeout, p.forage_memory_steps,
+                           p.forage_memory_radius, p.max_speed, p.search == "random_walk", p.random_walk_speed,
+                           p.random_walk_turn, p.drop_point == "marker")
+        self._step_params = StepParams(goals, box, p.radius, p.sensor_range, p.avoidance, p.avoid_gain, p.turn_gain,
+                                       p.wheel_base, params.dt, p.contact_passes, p.pickup_radius, p.return_to_pickup,
+                                       self._drop_wait, self._pick_hold)
         self.state = self._initial_state()
 
     def _uniform(self, ids: np.ndarray, step: int, count: int, salt: int) -> np.ndarray:
@@ -164,56 +173,19 @@ class World:
 
     def step(self, task: np.ndarray, state: np.ndarray, go_home: np.ndarray) -> None:
         """Execute one step of every robot's decision; advances ``state.step`` by one."""
-        s, p, a = self.state, self.params.robot, self.arena
+        s = self.state
         k = s.step
         self._workforce(k)
-        live = self.live
-        s.task = np.where(live, task, s.task).astype(np.int8)
-        s.state = np.where(live, state, s.state).astype(np.int8)
-        carrying = s.carrying >= 0
-        working = is_working(s.state) & (s.task >= 0)
-        activity = np.where(carrying, s.activity, np.where(working, s.task, NO_TASK)).astype(np.int8)
-        changed = live & (activity != s.activity)
-        s.activity_changes += changed
-        s.activity = activity
-        # The thesis' task switch: a new label, not the first one; a resting robot keeps its label.
-        relabelled = live & (activity >= 0) & (activity != s.label)
-        s.task_changes += relabelled & (s.label >= 0)
-        s.label = np.where(relabelled, activity, s.label).astype(np.int8)
-
-        box, key = Box(a.half_width, a.half_height, a.areas), self.rng.seed_key
-        marker = p.drop_point == "marker"
-        goals = GoalParams(p.radius, p.waypoint_reached, p.waypoint_timeout, p.forage_memory_steps,
-                           p.forage_memory_radius, p.max_speed, p.search == "random_walk", p.random_walk_speed,
-                           p.random_walk_turn, marker)
-        stop = np.empty(self.robots, bool)
-        speed = np.empty(self.robots)
-        resources.release(k, s.dwell_kind, s.dwell_until, s.waypoint_step)
-        carried_stage = (s.res_stage[np.maximum(s.carrying, 0)] if s.res_stage.size else np.zeros(self.robots)
-                         ).astype(np.int64)
-        navigation.choose_goals(k, key, goals, box, live, s.carrying, np.asarray(go_home, bool), changed, s.activity,
-                                s.pos, s.heading, s.waypoint, s.waypoint_step, carried_stage, s.forage_point,
-                                s.forage_step, s.dwell_kind, s.returning, stop, speed)
-        old = s.pos.copy()
-        if p.avoidance:
-            push = navigation.repulsion(s.pos, s.active, live, p.radius, p.sensor_range, box)
-        else:
-            push = np.zeros_like(s.pos)
-        navigation.drive(s.waypoint, stop, push, s.pos, s.heading, p.avoid_gain if p.avoidance else 0.0,
-                         p.turn_gain, speed, p.wheel_base, self.params.dt)
-        navigation.contacts(s.pos, s.active, p.radius, p.contact_passes, box)
-        navigation.travelled(old, s.pos, live, s.distance)
-        resources.drop(k, key, live, s.carrying, s.pos, s.waypoint, s.work, s.res_pos, s.res_stage, s.res_carrier,
-                       p.waypoint_reached, a.areas, marker, self._drop_wait, s.dwell_kind, s.dwell_until,
-                       p.return_to_pickup, s.forage_step, s.returning, 2 * p.radius)
-        resources.pick(k, key, box, p.pickup_radius, p.radius, live, s.carrying, s.activity, s.leaving, s.pos,
-                       s.waypoint, s.waypoint_step, s.res_pos, s.res_stage, s.res_carrier, s.forage_point,
-                       s.forage_step, marker, self._pick_hold, s.dwell_kind, s.dwell_until)
-        resources.carry(s.pos, s.res_pos, s.carrying)
+        kernel.step(k, self.rng.seed_key, self._step_params, np.asarray(task), np.asarray(state),
+                    np.asarray(go_home, bool), s.pos, s.heading, s.waypoint, s.waypoint_step, s.activity, s.task,
+                    s.state, s.carrying, s.work, s.distance, s.activity_changes, s.label, s.task_changes, s.active,
+                    s.failed, s.leaving, s.forage_point, s.forage_step, s.dwell_kind, s.dwell_until, s.returning,
+                    s.res_pos, s.res_stage, s.res_carrier)
         s.step = k + 1
 
     def _workforce(self, k: int) -> None:
         s, w, f = self.state, self.params.workforce, self.params.faults
+        # The scheduled events; a leaving robot goes once it has dropped its load (in the kernel).
         if w.remove_at is not None and k == w.remove_at:
             if w.remove_task is not None:
                 chosen = s.active & (s.activity == TASK_NAMES.index(w.remove_task))
@@ -221,8 +193,6 @@ class World:
                 chosen = np.zeros(self.robots, bool)
                 chosen[np.flatnonzero(s.active)[: w.remove_count]] = True
             s.leaving |= chosen
-        gone = s.leaving & (s.carrying < 0) & s.active
-        s.active[gone] = False
         if w.return_at is not None and k == w.return_at:
             back = s.leaving.copy()
             s.leaving[:] = False

@@ -1,0 +1,106 @@
+"""The world's whole step as one compiled call: the robots' decisions taken in, activity and
+labels counted, goals chosen, the Thymios steered, integrated and kept apart, resources
+dropped, picked and carried. One call instead of a dozen numpy operations and nine kernel
+calls a step, which at 40 robots cost more than the physics itself."""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numba as nb
+import numpy as np
+
+from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, NO_TASK
+from aita_sim.world import navigation, resources
+from aita_sim.world.geometry import Box
+from aita_sim.world.navigation import GoalParams
+
+
+class StepParams(NamedTuple):
+    """What a step needs besides the state, fixed for a run (from ``robot``, ``stages`` and ``dt``)."""
+
+    goals: GoalParams
+    box: Box
+    radius: float
+    sensor_range: float
+    avoidance: bool
+    avoid_gain: float
+    turn_gain: float
+    wheel_base: float
+    dt: float
+    contact_passes: int
+    pickup_radius: float
+    return_to_pickup: bool
+    drop_wait: np.ndarray  # int64 [N_TASKS, 2]: per stage, the drop wait's [low, high] steps
+    pick_hold: np.ndarray  # int64 [N_TASKS]: per stage, the steps a picked resource is held
+
+
+@nb.njit(cache=True)
+def decide(task: np.ndarray, state: np.ndarray, live: np.ndarray, s_task: np.ndarray, s_state: np.ndarray,
+           carrying: np.ndarray, activity: np.ndarray, activity_changes: np.ndarray, label: np.ndarray,
+           task_changes: np.ndarray, changed: np.ndarray) -> None:
+    """Take in the live robots' decisions; a robot works its task while it works (a carrier
+    goes on with what it carries) and idles otherwise. Counts changes of activity (``changed``
+    says whose) and the thesis' task switches: a new label, not the first one; a resting robot
+    keeps its label."""
+    for i in range(task.shape[0]):
+        if live[i]:
+            s_task[i], s_state[i] = task[i], state[i]
+        if carrying[i] < 0:
+            now = s_task[i] if s_state[i] >= FIRST_WORKING_STATE and s_task[i] >= 0 else NO_TASK
+        else:
+            now = activity[i]
+        changed[i] = live[i] and now != activity[i]
+        if changed[i]:
+            activity_changes[i] += 1
+        activity[i] = now
+        if live[i] and now >= 0 and now != label[i]:
+            if label[i] >= 0:
+                task_changes[i] += 1
+            label[i] = now
+
+
+@nb.njit(cache=True)
+def step(k: int, seed_key: np.uint64, p: StepParams, task: np.ndarray, state: np.ndarray, go_home: np.ndarray,
+         pos: np.ndarray, heading: np.ndarray, waypoint: np.ndarray, waypoint_step: np.ndarray,
+         activity: np.ndarray, s_task: np.ndarray, s_state: np.ndarray, carrying: np.ndarray, work: np.ndarray,
+         distance: np.ndarray, activity_changes: np.ndarray, label: np.ndarray, task_changes: np.ndarray,
+         active: np.ndarray, failed: np.ndarray, leaving: np.ndarray, forage_point: np.ndarray,
+         forage_step: np.ndarray, dwell_kind: np.ndarray, dwell_until: np.ndarray, returning: np.ndarray,
+         res_pos: np.ndarray, res_stage: np.ndarray, res_carrier: np.ndarray) -> None:
+    """Execute step ``k`` of every robot's decision (``task``, ``state``, ``go_home``) in place."""
+    n = pos.shape[0]
+    live = np.empty(n, np.bool_)
+    for i in range(n):
+        if leaving[i] and carrying[i] < 0:
+            active[i] = False  # a leaving robot goes once it has dropped its load
+        live[i] = active[i] and not failed[i]
+    changed = np.empty(n, np.bool_)
+    decide(task, state, live, s_task, s_state, carrying, activity, activity_changes, label, task_changes, changed)
+    resources.release(k, dwell_kind, dwell_until, waypoint_step)
+    carried_stage = np.zeros(n, np.int64)
+    for i in range(n):
+        if carrying[i] >= 0:
+            carried_stage[i] = res_stage[carrying[i]]
+    stop = np.empty(n, np.bool_)
+    speed = np.empty(n)
+    navigation.choose_goals(k, seed_key, p.goals, p.box, live, carrying, go_home, changed, activity, pos, heading,
+                            waypoint, waypoint_step, carried_stage, forage_point, forage_step, dwell_kind, returning,
+                            stop, speed)
+    old = pos.copy()
+    if p.avoidance:
+        push = navigation.repulsion(pos, active, live, p.radius, p.sensor_range, p.box)
+        gain = p.avoid_gain
+    else:
+        push = np.zeros_like(pos)
+        gain = 0.0
+    navigation.drive(waypoint, stop, push, pos, heading, gain, p.turn_gain, speed, p.wheel_base, p.dt)
+    navigation.contacts(pos, active, p.radius, p.contact_passes, p.box)
+    navigation.travelled(old, pos, live, distance)
+    marker = p.goals.marker
+    resources.drop(k, seed_key, live, carrying, pos, waypoint, work, res_pos, res_stage, res_carrier,
+                   p.goals.reached_m, p.box.areas, marker, p.drop_wait, dwell_kind, dwell_until, p.return_to_pickup,
+                   forage_step, returning, 2 * p.radius)
+    resources.pick(k, seed_key, p.box, p.pickup_radius, p.radius, live, carrying, activity, leaving, pos, waypoint,
+                   waypoint_step, res_pos, res_stage, res_carrier, forage_point, forage_step, marker, p.pick_hold,
+                   dwell_kind, dwell_until)
+    resources.carry(pos, res_pos, carrying)
