@@ -18,7 +18,7 @@ ORDER = ("aita_msgs", "aita_allocators", "aita_sim", "aita_nest", "aita_tools")
 # Folder of each Python package (the ROS package name is the Python package name).
 FOLDERS = {"aita_allocators": ROOT / "aita_allocators", "aita_sim": ROOT / "aita_sim",
            "aita_nest": ROOT / "aita_nest", "aita_tools": ROOT / "tools"}
-ROS = {"rclpy", "aita_msgs", "std_msgs", "geometry_msgs", "visualization_msgs", "rosgraph_msgs",
+ROS = {"rclpy", "aita_msgs", "std_msgs", "geometry_msgs", "visualization_msgs", "sensor_msgs", "rosgraph_msgs",
        "builtin_interfaces", "rcl_interfaces", "ament_index_python", "rosidl_runtime_py"}
 # Third-party imports: (rosdep key in package.xml, PyPI distribution in setup.py).
 THIRD_PARTY = {"numpy": ("python3-numpy", "numpy"), "numba": ("python3-numba", "numba"),

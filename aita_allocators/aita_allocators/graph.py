@@ -15,6 +15,7 @@ profiles themselves are in :mod:`aita_allocators.ros.qos`; this module imports n
 | /nest/demand_supply | aita_msgs/DemandSupply | nest -> recorder | reliable, depth 10 |
 | /world/poses | geometry_msgs/PoseArray | world -> RViz, Foxglove; bag: beside each snapshot | best effort, depth 1 |
 | /world/markers | visualization_msgs/MarkerArray | world -> viewers; bag: beside each snapshot | best effort, depth 1 |
+| /world/resources | sensor_msgs/PointCloud2 | world -> viewers (at snapshots); bag: as markers | best effort, 1 |
 | /nest/report (service) | aita_msgs/srv/Report | robots -> nest | services default |
 | /nest/ready | aita_msgs/NestReady (the nest's PID) | nest -> world | reliable + transient local, depth 1 |
 | /recorder/ready | aita_msgs/RecorderReady | recorder -> world | reliable + transient local, depth 1 |
@@ -51,6 +52,7 @@ SNAPSHOT = "/world/snapshot"
 DEMAND_SUPPLY = "/world/demand_supply"
 POSES = "/world/poses"
 MARKERS = "/world/markers"
+RESOURCES = "/world/resources"
 RADIO_STATS = "/radio/stats"
 NEST_VIEW = "/nest/demand_supply"
 REPORT_SERVICE = "/nest/report"
@@ -69,8 +71,9 @@ STATUS_TYPE = "aita_msgs/msg/RobotStatus"
 STATUSES_TYPE = "aita_msgs/msg/RobotStatuses"
 POSES_TYPE = "geometry_msgs/msg/PoseArray"
 MARKERS_TYPE = "visualization_msgs/msg/MarkerArray"
+RESOURCES_TYPE = "sensor_msgs/msg/PointCloud2"
 # Topics a recorder builds from each snapshot instead of subscribing to them.
-FROM_SNAPSHOT = (POSES, MARKERS)
+FROM_SNAPSHOT = (POSES, MARKERS, RESOURCES)
 
 def robot_namespace(robot: int) -> str:
     """One namespace per robot."""
@@ -90,7 +93,7 @@ def status_topic(robot: int) -> str:
 def recorded_topics(robots: int, uses_nest: bool) -> dict[str, str]:
     """Topic -> type of everything a run's bag holds."""
     topics = {CLOCK: CLOCK_TYPE, SNAPSHOT: SNAPSHOT_TYPE, DEMAND_SUPPLY: DEMAND_SUPPLY_TYPE,
-              RADIO_STATS: RADIO_STATS_TYPE, POSES: POSES_TYPE, MARKERS: MARKERS_TYPE}
+              RADIO_STATS: RADIO_STATS_TYPE, POSES: POSES_TYPE, MARKERS: MARKERS_TYPE, RESOURCES: RESOURCES_TYPE}
     if uses_nest:
         topics[NEST_VIEW] = DEMAND_SUPPLY_TYPE
     for robot in range(robots):
@@ -129,7 +132,7 @@ def recorded_qos(topic: str) -> TopicQos:
     """The QoS the run's publishers offer on a recorded topic."""
     if topic == SNAPSHOT:
         return TopicQos(reliable=True, transient_local=True, depth=1)
-    if topic in (POSES, MARKERS):
+    if topic in FROM_SNAPSHOT:
         return TopicQos(reliable=False, transient_local=False, depth=1)
     if topic == RADIO_STATS or topic.endswith("/status"):
         return TopicQos(reliable=True, transient_local=False, depth=100)

@@ -110,12 +110,13 @@ def test_a_replay_shows_every_snapshot_in_foxglove(tmp_path: Path) -> None:
     port = free_port()
     play = aita("bag", "play", str(run), "--rate", "20", "--foxglove", str(port), "--wait-for", "2")
     try:
-        got = receive(port, {"/world/markers", "/clock"}, until={"/world/markers": recorded, "/clock": 301})
+        got = receive(port, {"/world/markers", "/world/resources", "/clock"},
+                      until={"/world/markers": recorded, "/world/resources": recorded, "/clock": 301})
     finally:
         _, stderr = play.communicate(timeout=60)
     assert play.returncode == 0, stderr
     assert len(got["/world/markers"]) == recorded == 7 and len(got["/clock"]) == 301, stderr
-    assert any(m.ns == "resources" for m in markers_of(got["/world/markers"][0]))
+    assert len(got["/world/resources"]) == recorded  # the resources' point cloud beside every snapshot
 
 
 def test_bag_play_delivers_the_whole_bag_to_waiting_subscribers_at_high_rates(tmp_path: Path) -> None:

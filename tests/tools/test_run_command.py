@@ -6,6 +6,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+
 
 def aita(*args: str, timeout: float = 300) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "aita_tools.cli", *args], capture_output=True, text=True,
@@ -128,8 +130,9 @@ def test_bags_carry_each_topics_qos_and_the_ros_distro(tmp_path: Path) -> None:
 
 
 def test_bags_show_the_arena_to_a_replay(tmp_path: Path) -> None:
-    """Beside every snapshot the bag holds the viewers' poses and markers (robots, walls, nest
-    areas, resources by stage), so Foxglove's or RViz's 3D panel shows the arena on replay."""
+    """Beside every snapshot the bag holds the viewers' poses, markers (robots, walls, nest
+    areas) and the resources' point cloud (coloured by stage), so Foxglove's or RViz's 3D panel
+    shows the arena on replay."""
     from rosbags.highlevel import AnyReader
 
     out = tmp_path / "run"
@@ -139,13 +142,30 @@ def test_bags_show_the_arena_to_a_replay(tmp_path: Path) -> None:
         counts = {c.topic: c.msgcount for c in reader.connections}
         markers = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages()
                    if c.topic == "/world/markers"]
-    assert counts["/world/poses"] == counts["/world/markers"] == counts["/world/snapshot"] == 3  # 0, 50, the end
+        clouds = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages()
+                  if c.topic == "/world/resources"]
+        snapshot = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages()
+                    if c.topic == "/world/snapshot"][-1]
+    assert counts["/world/poses"] == counts["/world/markers"] == counts["/world/resources"] \
+        == counts["/world/snapshot"] == 3  # 0, 50, the end
     last = markers[-1]
     spaces = {m.ns for m in last.markers}
-    assert spaces == {"robots", "arena", "nest areas", "resources"}
+    assert spaces == {"robots", "arena", "nest areas"}
     assert sum(m.ns == "robots" for m in last.markers) == 4
-    cloud = next(m for m in last.markers if m.ns == "resources")
-    assert len(cloud.points) == len(cloud.colors) == 2000 and last.markers[0].header.frame_id == "arena"
+    assert last.markers[0].header.frame_id == clouds[-1].header.frame_id == "arena"
+    cloud = clouds[-1]
+    # Read the points as a viewer does: by the fields the cloud declares (7: FLOAT32, 2: UINT8).
+    kinds = {7: "<f4", 2: "u1"}
+    layout = np.dtype({"names": [f.name for f in cloud.fields], "formats": [kinds[f.datatype] for f in cloud.fields],
+                       "offsets": [f.offset for f in cloud.fields], "itemsize": cloud.point_step})
+    points = np.frombuffer(bytes(cloud.data), layout)
+    assert cloud.width == len(points) == 2000 and not cloud.is_bigendian
+    assert np.allclose(points["x"], snapshot.resource_x) and np.allclose(points["y"], snapshot.resource_y)
+    assert (points["stage"] == snapshot.resource_stage).all()
+    colours = points["rgb"].view(np.uint32)  # packed 0x00RRGGBB, as RViz and Foxglove read it
+    for stage in np.unique(snapshot.resource_stage):
+        assert len(set(colours[snapshot.resource_stage == stage].tolist())) == 1  # one colour per stage
+    assert len(set(colours.tolist())) == len(np.unique(snapshot.resource_stage))
 
 
 def test_aita_metrics_prints_json_alone_and_its_summary_equals_the_runs(tmp_path: Path) -> None:

@@ -41,7 +41,8 @@ class FoxgloveBridgeNode(Node):
                   graph.RADIO_STATS: graph.RADIO_STATS_TYPE}
         if uses_nest(exp.run.allocator):
             sealed[graph.NEST_VIEW] = graph.DEMAND_SUPPLY_TYPE
-        viewers = {graph.POSES: graph.POSES_TYPE, graph.MARKERS: graph.MARKERS_TYPE}
+        viewers = {graph.POSES: graph.POSES_TYPE, graph.MARKERS: graph.MARKERS_TYPE,
+                   graph.RESOURCES: graph.RESOURCES_TYPE}
         types = {**sealed, **viewers, graph.CLOCK: graph.CLOCK_TYPE}
         self.server = FoxgloveServer(port=port, host=host).start()
         for topic, definition in definitions(types).items():

@@ -35,8 +35,8 @@ from aita_allocators.ros.runtime import message_class, node_main
 from aita_allocators.ros.seal import load_run_key
 from aita_allocators.ros.status_rows import MalformedRows
 from aita_allocators.ros.validate import Rejections, rows_problem, snapshot_problem
-from aita_sim.recording import messages
 from aita_sim.recording.bag import BagWriter
+from aita_sim.recording.cdr import Serializer
 from aita_sim.ros import viewers
 from aita_sim.ros.layout import robot_processes
 from aita_sim.ros.parameters import declared_experiment
@@ -59,10 +59,9 @@ class RecorderNode(Node):
         exp = declared_experiment(self, config_file)
         self.dt = exp.run.dt
         self.dt_ns = int(round(exp.run.dt * 1e9))
-        self.robot_radius = exp.world.robot.radius
-        self.arena = Arena.from_params(exp.world.arena)
-        self.cloud = viewers.ResourceCloud()
+        self.scene = viewers.Scene(exp.world.robot.radius, Arena.from_params(exp.world.arena))
         self.status_every = exp.record.status_every
+        self.cdr = Serializer()
         topics = graph.recorded_topics(exp.run.robots, uses_nest(exp.run.allocator))
         from aita_allocators.algorithms import available
 
@@ -161,19 +160,18 @@ class RecorderNode(Node):
 
     def _write_clock(self, step: int) -> None:
         """The step's /clock, as the world publishes it beside each demand/supply."""
-        from rclpy.serialization import serialize_message
-
-        self.writer.write(graph.CLOCK, step * self.dt_ns, serialize_message(messages.clock(step, self.dt)))
+        self.writer.write(graph.CLOCK, step * self.dt_ns, self.cdr.clock(step, self.dt))
 
     def _write_viewers(self, snapshot: Any) -> None:
         """Beside each snapshot, the viewers' poses and markers built from it (a replay in
         Foxglove or RViz shows the arena; the in-process recorder writes the same)."""
         from rclpy.serialization import serialize_message
 
-        poses, markers = viewers.from_snapshot(snapshot, self.dt_ns / 1e9, self.robot_radius, self.arena, self.cloud)
+        poses, markers, resources = viewers.from_snapshot(snapshot, self.dt_ns / 1e9, self.scene)
         step = int(snapshot.step)
         self._write(graph.POSES, step, serialize_message(poses), True)
         self._write(graph.MARKERS, step, serialize_message(markers), True)
+        self._write(graph.RESOURCES, step, serialize_message(resources), True)
 
     def _on_statuses(self, data: bytes) -> None:
         """A robot process's statuses of a step: at the decimation, each live robot's row to
@@ -196,7 +194,7 @@ class RecorderNode(Node):
             return
         if not rows.live.all():
             rows = status_rows.take(rows, np.flatnonzero(rows.live))  # a robot out of the arena broadcasts nothing
-        for robot, data in status_rows.serialized_statuses(rows, step):
+        for robot, data in self.cdr.statuses(rows, step):
             self._write(graph.status_topic(robot), step, data, True)
 
     def _on_finished(self, msg: Any) -> None:

@@ -7,8 +7,8 @@ copies where one nested message per robot cost ~40 us each to build and as much 
 
 :class:`StatusTable` is the rows as numpy arrays; :func:`table` builds rows from a batch's
 decision and broadcasts, :func:`rows_message` / :func:`table_of` convert to and from the
-message, :func:`packets_of` rebuilds the allocators' :class:`Packets`, :func:`serialized_statuses`
-makes each row the bag's ``RobotStatus``.
+message, :func:`packets_of` rebuilds the allocators' :class:`Packets`; the recorders make each
+row the bag's ``RobotStatus`` (:mod:`aita_sim.recording.cdr`).
 """
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ import numpy as np
 from aita_allocators.core.interface import Decision, Packets
 from aita_allocators.core.vocabulary import N_TASKS
 from aita_allocators.ros.convert import sequence
-from aita_msgs.msg import RobotStatus, StatusRows
+from aita_msgs.msg import StatusRows
 
 DATA_SLOTS = 4  # RobotStatus.allocator_data is float64[4]
 
@@ -190,33 +190,3 @@ def packets_of(rows: StatusTable, roster: int, data_width: int) -> Packets:
     packets.work[where] = rows.known_work
     packets.heard[where] = rows.known_heard_step
     return packets
-
-
-def serialized_statuses(rows: StatusTable, step: int) -> list[tuple[int, bytes]]:
-    """Every row as its robot's serialised ``RobotStatus`` of ``step``: (robot, CDR bytes).
-    One message object is filled and serialised row after row (building one per row cost
-    more than serialising it)."""
-    from rclpy.serialization import serialize_message
-
-    msg = RobotStatus()
-    offsets = rows.offsets.tolist()
-    out = []
-    for row in range(len(rows)):
-        _fill(msg, rows, row, offsets[row], offsets[row + 1], step)
-        out.append((int(rows.robot_id[row]), serialize_message(msg)))
-    return out
-
-
-def _fill(msg: RobotStatus, rows: StatusTable, row: int, lo: int, hi: int, step: int) -> None:
-    msg.step, msg.robot_id, msg.live = step, int(rows.robot_id[row]), bool(rows.live[row])
-    msg.task, msg.state, msg.go_home = int(rows.task[row]), int(rows.state[row]), bool(rows.go_home[row])
-    msg.carrying = bool(rows.carrying[row])
-    msg.pose.x, msg.pose.y, msg.pose.theta = (float(v) for v in rows.pose[row])
-    msg.work_done = rows.work_done[row].astype(np.uint32)
-    msg.demand_belief = rows.demand_belief[row].astype(np.float64)
-    msg.allocator_data = rows.allocator_data[row].astype(np.float64)
-    msg.known_ids = sequence("H", rows.known_ids[lo:hi], np.uint16)
-    msg.known_tasks = sequence("b", rows.known_tasks[lo:hi], np.int8)
-    msg.known_states = sequence("B", rows.known_states[lo:hi], np.uint8)
-    msg.known_work = sequence("I", rows.known_work[lo:hi], np.uint32)
-    msg.known_heard_step = sequence("I", rows.known_heard_step[lo:hi], np.uint32)

@@ -1,4 +1,6 @@
-"""What the in-process engine records each step, through the real ROS message classes."""
+"""What the in-process engine records each step: the per-step messages and the statuses
+serialised by :mod:`aita_sim.recording.cdr`, the snapshots and the viewers' topics through the
+ROS message classes."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -14,6 +16,7 @@ from aita_sim.config import Experiment
 from aita_sim.radio import RadioCounts
 from aita_sim.recording import messages
 from aita_sim.recording.bag import BagWriter
+from aita_sim.recording.cdr import Serializer
 from aita_sim.ros import viewers
 from aita_sim.world.model import World
 
@@ -27,7 +30,8 @@ class StepRecorder:
         self.dt = exp.run.dt
         self.uses_nest = uses_nest(exp.run.allocator)
         self.bag = BagWriter(path, topics.recorded_topics(exp.run.robots, self.uses_nest))
-        self.cloud = viewers.ResourceCloud()
+        self.scene: viewers.Scene | None = None
+        self.cdr = Serializer()
 
     def __enter__(self) -> StepRecorder:
         self.bag.__enter__()
@@ -42,21 +46,24 @@ class StepRecorder:
     def world(self, world: World, demand: np.ndarray, force_snapshot: bool = False) -> None:
         """The world's side of a step: clock, true demand and supply, maybe a snapshot."""
         step = world.state.step
-        self._write(topics.CLOCK, step, messages.clock(step, self.dt))
-        self._write(topics.DEMAND_SUPPLY, step,
-                    messages.demand_supply(step, self.dt, demand, world.supply(), world.processed()))
+        stamp = messages.stamp_ns(step, self.dt)
+        self.bag.write(topics.CLOCK, stamp, self.cdr.clock(step, self.dt))
+        self.bag.write(topics.DEMAND_SUPPLY, stamp,
+                       self.cdr.demand_supply(step, self.dt, demand, world.supply(), world.processed()))
         if force_snapshot or step % self.exp.record.snapshot_every == 0:
             snapshot = messages.snapshot(world.state, self.dt)
+            if self.scene is None:
+                self.scene = viewers.Scene(self.exp.world.robot.radius, world.arena)
             self._write(topics.SNAPSHOT, step, snapshot)
             # As the ROS recorder does: the viewers' poses and markers, built from the snapshot.
-            poses, markers = viewers.from_snapshot(snapshot, self.dt, self.exp.world.robot.radius, world.arena,
-                                                   self.cloud)
+            poses, markers, resources = viewers.from_snapshot(snapshot, self.dt, self.scene)
             self._write(topics.POSES, step, poses)
             self._write(topics.MARKERS, step, markers)
+            self._write(topics.RESOURCES, step, resources)
 
     def radio(self, step: int, counts: RadioCounts) -> None:
         """The radio's counts of a step."""
-        self._write(topics.RADIO_STATS, step, messages.radio_stats(step, counts))
+        self.bag.write(topics.RADIO_STATS, messages.stamp_ns(step, self.dt), self.cdr.radio_stats(step, counts))
 
     def statuses(self, step: int, world: World, packets: Packets, decision: Decision, talking: np.ndarray) -> None:
         """Every talking robot's broadcast, at the status decimation."""
@@ -70,10 +77,11 @@ class StepRecorder:
                                  np.stack([s.pos[robots, 0], s.pos[robots, 1], s.heading[robots]], axis=1),
                                  s.carrying[robots] >= 0, s.work[robots])
         stamp = messages.stamp_ns(step, self.dt)
-        for robot, data in status_rows.serialized_statuses(rows, step):
+        for robot, data in self.cdr.statuses(rows, step):
             self.bag.write(topics.status_topic(robot), stamp, data)
 
     def nest(self, step: int, demand: np.ndarray, supply: np.ndarray) -> None:
         """The nest's view (CAITA), at the status decimation."""
         if step % self.exp.record.status_every == 0:
-            self._write(topics.NEST_VIEW, step, messages.demand_supply(step, self.dt, demand, supply, 0))
+            self.bag.write(topics.NEST_VIEW, messages.stamp_ns(step, self.dt),
+                           self.cdr.demand_supply(step, self.dt, demand, supply, 0))

@@ -43,19 +43,20 @@ def radio_stats(step: int, counts: RadioCounts) -> RadioStats:
 def snapshot(world: WorldState, dt: float) -> WorldSnapshot:
     """Everything needed to redraw and analyse the world now."""
     msg = WorldSnapshot(step=world.step, stamp=sim_time(world.step, dt))
-    msg.robot_x = world.pos[:, 0].astype(np.float32)
-    msg.robot_y = world.pos[:, 1].astype(np.float32)
-    msg.robot_theta = world.heading.astype(np.float32)
-    msg.robot_task = world.task.astype(np.int8)
-    msg.robot_state = world.state.astype(np.uint8)
-    msg.robot_carrying = [bool(c) for c in world.carrying >= 0]
-    msg.robot_active = [bool(a) for a in world.active & ~world.failed]
-    msg.robot_distance = world.distance.astype(np.float32)
-    msg.robot_activity_changes = world.activity_changes.astype(np.uint32)
-    msg.robot_task_changes = world.task_changes.astype(np.uint32)
-    msg.resource_x = world.res_pos[:, 0].astype(np.float32)
-    msg.resource_y = world.res_pos[:, 1].astype(np.float32)
-    msg.resource_stage = world.res_stage.astype(np.uint8)
+    # array.array, not numpy: the generated setters check a numpy array element by element.
+    msg.robot_x = sequence("f", world.pos[:, 0], np.float32)
+    msg.robot_y = sequence("f", world.pos[:, 1], np.float32)
+    msg.robot_theta = sequence("f", world.heading, np.float32)
+    msg.robot_task = sequence("b", world.task, np.int8)
+    msg.robot_state = sequence("B", world.state, np.uint8)
+    msg.robot_carrying = (world.carrying >= 0).tolist()
+    msg.robot_active = (world.active & ~world.failed).tolist()
+    msg.robot_distance = sequence("f", world.distance, np.float32)
+    msg.robot_activity_changes = sequence("I", world.activity_changes, np.uint32)
+    msg.robot_task_changes = sequence("I", world.task_changes, np.uint32)
+    msg.resource_x = sequence("f", world.res_pos[:, 0], np.float32)
+    msg.resource_y = sequence("f", world.res_pos[:, 1], np.float32)
+    msg.resource_stage = sequence("B", world.res_stage, np.uint8)
     return msg
 
 

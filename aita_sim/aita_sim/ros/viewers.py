@@ -1,14 +1,18 @@
-"""The viewers' topics (RViz, Foxglove): every robot's pose, and markers for the arena (its
-walls and nest areas), the robots (a cylinder each, coloured by the task it works on) and the
-resources (one point cloud coloured by stage). The world node publishes them live at
-``ros.viewer_every``; the recorders write them into the bag beside every snapshot, built from
-the snapshot, so a replay in Foxglove or RViz shows the arena."""
+"""The viewers' topics (RViz, Foxglove): every robot's pose; markers for the arena (its walls
+and nest areas) and the robots (a cylinder each, coloured by the task it works on); and the
+resources as one PointCloud2 coloured by stage (packed ``rgb``, as RViz and Foxglove read it,
+plus the ``stage`` itself). The world node publishes them live at ``ros.viewer_every`` (the
+resources with the snapshots); the recorders write them into the bag beside every snapshot,
+built from the snapshot, so a replay in Foxglove or RViz shows the arena. The cloud is one
+binary blob built from the arrays: 2,000 resources as marker points cost ~5 ms a snapshot to
+build and serialise, as a cloud ~0.1 ms."""
 from __future__ import annotations
 
 from typing import Any
 
 import numpy as np
 from geometry_msgs.msg import Point, Pose, PoseArray
+from sensor_msgs.msg import PointCloud2, PointField
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -21,49 +25,95 @@ FRAME = "arena"
 _AREA_CODES = {"dump": 1, "transit": 2, "waste": 3}
 
 
-def _pose(x: float, y: float, theta: float) -> Pose:
-    pose = Pose()
-    pose.position.x, pose.position.y = float(x), float(y)
-    pose.orientation.z, pose.orientation.w = float(np.sin(theta / 2)), float(np.cos(theta / 2))
-    return pose
-
-
 def _colour(colour: str, alpha: float = 1.0) -> ColorRGBA:
     r, g, b = rgb(colour)
     return ColorRGBA(r=r, g=g, b=b, a=alpha)
 
 
-def poses_and_markers(step: int, dt: float, robot_radius: float, x: np.ndarray, y: np.ndarray, theta: np.ndarray,
-                      task: np.ndarray, state: np.ndarray, active: np.ndarray, arena: Arena | None = None,
-                      resources: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
-                      cloud: ResourceCloud | None = None) -> tuple[PoseArray, MarkerArray]:
-    """Robot poses and markers at ``step``: robots always; the arena and the resources
-    (x, y, stage) when given (through ``cloud``, which keeps them between calls, if given)."""
-    poses = PoseArray()
-    poses.header.frame_id = FRAME
-    poses.header.stamp = messages.sim_time(step, dt)
-    markers = MarkerArray()
-    working = is_working(np.asarray(state)) & (np.asarray(task) >= 0)
-    for i in range(len(x)):
-        pose = _pose(x[i], y[i], theta[i])
-        poses.poses.append(pose)
-        marker = Marker(id=i, type=Marker.CYLINDER, action=Marker.ADD if active[i] else Marker.DELETE, ns="robots")
-        marker.header = poses.header
-        marker.pose = pose
-        marker.scale.x = marker.scale.y = 2 * robot_radius
-        marker.scale.z = 0.05
-        r, g, b = robot_rgb(int(task[i]), bool(working[i]))
-        marker.color = ColorRGBA(r=r, g=g, b=b, a=1.0)
-        markers.markers.append(marker)
-    if arena is not None:
-        markers.markers.extend(_arena_markers(arena, poses.header))
-    if resources is not None:
-        markers.markers.append((cloud or ResourceCloud()).marker(*resources, header=poses.header))
-    return poses, markers
+class Scene:
+    """The robots' poses and markers and the arena's markers, built once and updated in place
+    from then on (a Marker costs ~80 us to create; 44 of them made every snapshot the costliest
+    part of recording). What :meth:`poses_and_markers` returns is valid until its next call:
+    publish or serialise it first."""
+
+    def __init__(self, robot_radius: float, arena: Arena | None = None) -> None:
+        self.robot_radius = robot_radius
+        self.arena = arena
+        self.poses = PoseArray()
+        self.poses.header.frame_id = FRAME
+        self.markers = MarkerArray()
+        self.robots: list[Marker] = []
+
+    def _grow(self, count: int) -> None:
+        self.poses.poses = [Pose() for _ in range(count)]
+        self.robots = []
+        for i, pose in enumerate(self.poses.poses):
+            marker = Marker(id=i, type=Marker.CYLINDER, action=Marker.ADD, ns="robots")
+            marker.pose = pose  # the same object as the pose array's: one update serves both
+            marker.scale.x = marker.scale.y = 2 * self.robot_radius
+            marker.scale.z = 0.05
+            marker.color.a = 1.0
+            self.robots.append(marker)
+        self.markers.markers = self.robots + (_arena_markers(self.arena) if self.arena is not None else [])
+
+    def poses_and_markers(self, step: int, dt: float, x: np.ndarray, y: np.ndarray, theta: np.ndarray,
+                          task: np.ndarray, state: np.ndarray, active: np.ndarray) -> tuple[PoseArray, MarkerArray]:
+        """Robot poses and markers at ``step`` (robots, and the arena when the scene has one)."""
+        if len(self.robots) != len(x):
+            self._grow(len(x))
+        stamp = messages.sim_time(step, dt)
+        self.poses.header.stamp = stamp
+        working = is_working(np.asarray(state)) & (np.asarray(task) >= 0)
+        half = np.asarray(theta, np.float64) / 2
+        for i, (px, py, qz, qw, t, w, a) in enumerate(zip(np.asarray(x, np.float64).tolist(),
+                                                            np.asarray(y, np.float64).tolist(), np.sin(half).tolist(),
+                                                            np.cos(half).tolist(), np.asarray(task).tolist(),
+                                                            working.tolist(), np.asarray(active, bool).tolist())):
+            pose = self.poses.poses[i]
+            pose.position.x, pose.position.y = px, py
+            pose.orientation.z, pose.orientation.w = qz, qw
+            marker = self.robots[i]
+            marker.header = self.poses.header
+            marker.action = Marker.ADD if a else Marker.DELETE
+            marker.color.r, marker.color.g, marker.color.b = robot_rgb(int(t), bool(w))
+        for marker in self.markers.markers[len(self.robots):]:
+            marker.header = self.poses.header
+        return self.poses, self.markers
 
 
-def _arena_markers(arena: Arena, header: Any) -> list[Marker]:
-    walls = Marker(id=0, type=Marker.LINE_STRIP, action=Marker.ADD, ns="arena", header=header)
+# A resource point: x, y, z and the packed colour as float32, then its stage.
+_POINT = np.dtype([("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("rgb", "<u4"), ("stage", "u1"), ("pad", "u1", 3)])
+_FIELDS = [PointField(name="x", offset=0, datatype=PointField.FLOAT32, count=1),
+           PointField(name="y", offset=4, datatype=PointField.FLOAT32, count=1),
+           PointField(name="z", offset=8, datatype=PointField.FLOAT32, count=1),
+           PointField(name="rgb", offset=12, datatype=PointField.FLOAT32, count=1),
+           PointField(name="stage", offset=16, datatype=PointField.UINT8, count=1)]
+
+
+def _packed(colour: str) -> int:
+    r, g, b = (int(round(255 * v)) for v in rgb(colour))
+    return (r << 16) | (g << 8) | b
+
+
+_STAGE_RGB = np.array([_packed(c) for c in STAGE_COLOURS], np.uint32)
+
+
+def resource_cloud(step: int, dt: float, x: np.ndarray, y: np.ndarray, stage: np.ndarray) -> PointCloud2:
+    """The resources at ``step`` as one point cloud, each point coloured by its stage."""
+    stage = np.asarray(stage, np.uint8)
+    points = np.zeros(stage.shape[0], _POINT)
+    points["x"], points["y"], points["stage"] = x, y, stage
+    points["rgb"] = _STAGE_RGB[stage]
+    cloud = PointCloud2(height=1, width=stage.shape[0], fields=_FIELDS, is_bigendian=False,
+                        point_step=_POINT.itemsize, row_step=_POINT.itemsize * stage.shape[0], is_dense=True)
+    cloud.header.frame_id = FRAME
+    cloud.header.stamp = messages.sim_time(step, dt)
+    cloud.data = points.tobytes()
+    return cloud
+
+
+def _arena_markers(arena: Arena) -> list[Marker]:
+    walls = Marker(id=0, type=Marker.LINE_STRIP, action=Marker.ADD, ns="arena")
     w, h = arena.half_width, arena.half_height
     walls.points = [Point(x=float(px), y=float(py)) for px, py in ((-w, -h), (w, -h), (w, h), (-w, h), (-w, -h))]
     walls.scale.x = 0.03
@@ -72,7 +122,7 @@ def _arena_markers(arena: Arena, header: Any) -> list[Marker]:
     out = [walls]
     for name, code in _AREA_CODES.items():
         x0, y0, x1, y1 = (float(v) for v in arena.areas[code])
-        area = Marker(id=code, type=Marker.CUBE, action=Marker.ADD, ns="nest areas", header=header)
+        area = Marker(id=code, type=Marker.CUBE, action=Marker.ADD, ns="nest areas")
         area.pose.position.x, area.pose.position.y, area.pose.position.z = (x0 + x1) / 2, (y0 + y1) / 2, -0.01
         area.pose.orientation.w = 1.0
         area.scale.x, area.scale.y, area.scale.z = x1 - x0, y1 - y0, 0.01
@@ -81,43 +131,12 @@ def _arena_markers(arena: Arena, header: Any) -> list[Marker]:
     return out
 
 
-class ResourceCloud:
-    """The resources' point cloud, kept from one snapshot to the next: only the resources
-    that moved or changed stage since the last call get new points (building all 2,000 Point
-    objects cost about 15 ms a snapshot; between two snapshots a few dozen change)."""
-
-    def __init__(self) -> None:
-        self.palette = [_colour(c) for c in STAGE_COLOURS]
-        self.last: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
-        self.points: list[Point] = []
-        self.colors: list[ColorRGBA] = []
-
-    def marker(self, x: np.ndarray, y: np.ndarray, stage: np.ndarray, header: Any) -> Marker:
-        """The resources' marker (POINTS, coloured by stage) at these positions and stages."""
-        x, y, stage = np.asarray(x), np.asarray(y), np.asarray(stage)
-        if self.last is None or self.last[0].shape != x.shape:
-            changed = np.arange(x.shape[0])
-            self.points, self.colors = [Point()] * x.shape[0], [self.palette[0]] * x.shape[0]
-        else:
-            changed = np.flatnonzero((x != self.last[0]) | (y != self.last[1]) | (stage != self.last[2]))
-        for i, px, py, s in zip(changed.tolist(), x[changed].tolist(), y[changed].tolist(), stage[changed].tolist()):
-            self.points[i] = Point(x=float(px), y=float(py))
-            self.colors[i] = self.palette[int(s)]
-        self.last = (x.copy(), y.copy(), stage.copy())
-        marker = Marker(id=0, type=Marker.POINTS, action=Marker.ADD, ns="resources", header=header)
-        marker.pose.orientation.w = 1.0
-        marker.scale.x = marker.scale.y = 0.04
-        # Copies of the lists: a message already built keeps its own points.
-        marker.points, marker.colors = list(self.points), list(self.colors)
-        return marker
-
-
-def from_snapshot(snapshot: Any, dt: float, robot_radius: float, arena: Arena,
-                  cloud: ResourceCloud | None = None) -> tuple[PoseArray, MarkerArray]:
+def from_snapshot(snapshot: Any, dt: float, scene: Scene) -> tuple[PoseArray, MarkerArray, PointCloud2]:
     """The viewers' messages of a WorldSnapshot (what the bag shows beside each snapshot)."""
-    return poses_and_markers(int(snapshot.step), dt, robot_radius, np.asarray(snapshot.robot_x),
-                             np.asarray(snapshot.robot_y), np.asarray(snapshot.robot_theta),
-                             np.asarray(snapshot.robot_task), np.asarray(snapshot.robot_state),
-                             np.asarray(snapshot.robot_active, bool), arena,
-                             (np.asarray(snapshot.resource_x), np.asarray(snapshot.resource_y),
-                              np.asarray(snapshot.resource_stage)), cloud)
+    step = int(snapshot.step)
+    poses, markers = scene.poses_and_markers(step, dt, np.asarray(snapshot.robot_x), np.asarray(snapshot.robot_y),
+                                             np.asarray(snapshot.robot_theta), np.asarray(snapshot.robot_task),
+                                             np.asarray(snapshot.robot_state), np.asarray(snapshot.robot_active, bool))
+    cloud = resource_cloud(step, dt, np.asarray(snapshot.resource_x), np.asarray(snapshot.resource_y),
+                           np.asarray(snapshot.resource_stage))
+    return poses, markers, cloud

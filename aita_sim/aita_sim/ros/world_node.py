@@ -32,6 +32,7 @@ from geometry_msgs.msg import PoseArray
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import PointCloud2
 from visualization_msgs.msg import MarkerArray
 
 from aita_allocators import graph
@@ -48,7 +49,7 @@ from aita_sim.recording import messages
 from aita_sim.ros import control
 from aita_sim.ros.layout import robot_processes
 from aita_sim.ros.parameters import declared_experiment
-from aita_sim.ros.viewers import ResourceCloud, poses_and_markers
+from aita_sim.ros.viewers import Scene, resource_cloud
 from aita_sim.schedule import NestEvent, Schedule
 from aita_sim.world.model import World
 
@@ -62,10 +63,10 @@ class WorldNode(Node):
         self.exp = exp
         self.schedule = Schedule(exp)
         self.viewer_every = exp.ros.viewer_every
-        self.cloud = ResourceCloud()
         self.n = exp.run.robots
         self.dt = exp.run.dt
         self.world = World(exp.world, self.n, CounterRandom(exp.run.seed))
+        self.scene = Scene(exp.world.robot.radius, self.world.arena)
         self.talks = available()[exp.run.allocator].broadcasts
         self.uses_nest = uses_nest(exp.run.allocator)
         key = load_run_key(config_file)
@@ -79,6 +80,7 @@ class WorldNode(Node):
         self.finished_pub = SealedPublisher(self, WorldStep, graph.FINISHED, qos.LATCHED, key)
         self.poses_pub = self.create_publisher(PoseArray, graph.POSES, qos.VIEWER)
         self.markers_pub = self.create_publisher(MarkerArray, graph.MARKERS, qos.VIEWER)
+        self.resources_pub = self.create_publisher(PointCloud2, graph.RESOURCES, qos.VIEWER)
         subscribe_sealed(self, RobotStatuses, graph.STATUSES, self._on_statuses, qos.LOCKSTEP, key, self.rejected)
         self.groups = len(robot_processes(exp))
         # Per robot that answered this step: its task, state and go_home.
@@ -210,7 +212,8 @@ class WorldNode(Node):
         if k % self.exp.record.snapshot_every == 0:
             self.snapshot_pub.publish(messages.snapshot(s, self.dt))
         if (k % self.viewer_every == 0 or k % self.exp.record.snapshot_every == 0) and (
-                self.poses_pub.get_subscription_count() or self.markers_pub.get_subscription_count()):
+                self.poses_pub.get_subscription_count() or self.markers_pub.get_subscription_count()
+                or self.resources_pub.get_subscription_count()):
             self._publish_viewers()
         self.answers.clear()
         self._send_sensing()
@@ -296,14 +299,13 @@ class WorldNode(Node):
 
     def _publish_viewers(self) -> None:
         s = self.world.state
-        # The resources' point cloud (2,000 points) only with the snapshots: it is the costly part.
-        resources = (s.res_pos[:, 0], s.res_pos[:, 1], s.res_stage) if s.step % self.exp.record.snapshot_every == 0 \
-            else None
-        poses, markers = poses_and_markers(s.step, self.dt, self.exp.world.robot.radius, s.pos[:, 0], s.pos[:, 1],
-                                           s.heading, s.task, s.state, self.world.live, self.world.arena, resources,
-                                           self.cloud)
+        poses, markers = self.scene.poses_and_markers(s.step, self.dt, s.pos[:, 0], s.pos[:, 1], s.heading, s.task,
+                                                      s.state, self.world.live)
         self.poses_pub.publish(poses)
         self.markers_pub.publish(markers)
+        if s.step % self.exp.record.snapshot_every == 0:
+            # The resources with the snapshots: between two, few of them move.
+            self.resources_pub.publish(resource_cloud(s.step, self.dt, s.res_pos[:, 0], s.res_pos[:, 1], s.res_stage))
 
 
 def main(argv: list[str] | None = None) -> int:

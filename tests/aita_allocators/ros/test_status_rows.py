@@ -8,7 +8,7 @@ from rclpy.serialization import deserialize_message, serialize_message
 
 from aita_allocators.core.interface import Decision, Packets
 from aita_allocators.ros import status_rows
-from aita_msgs.msg import RobotStatus, RobotStatuses
+from aita_msgs.msg import RobotStatuses
 
 ROSTER = 12
 
@@ -67,21 +67,6 @@ def test_taking_rows_keeps_each_rows_own_gossip(seed: int, robots: int, picks: l
     halves = status_rows.concat([status_rows.take(rows, np.arange(robots // 2)),
                                  status_rows.take(rows, np.arange(robots // 2, robots))])
     same(halves, rows)
-
-
-def test_a_row_is_the_robots_own_status() -> None:
-    rows, packets = rows_of(3, 5, 1)
-    robot, data = status_rows.serialized_statuses(rows, 77)[2]
-    msg = deserialize_message(data, RobotStatus)
-    assert robot == rows.robot_id[2]
-    assert (msg.step, msg.robot_id, msg.task, msg.state) == (77, rows.robot_id[2], rows.task[2], rows.state[2])
-    assert (msg.live, msg.go_home, msg.carrying) == (rows.live[2], rows.go_home[2], rows.carrying[2])
-    assert (msg.pose.x, msg.pose.y, msg.pose.theta) == tuple(rows.pose[2])
-    known = np.flatnonzero(packets.heard[2] >= 0)
-    np.testing.assert_array_equal(np.asarray(msg.known_ids), known)
-    np.testing.assert_array_equal(np.asarray(msg.known_heard_step), packets.heard[2, known])
-    np.testing.assert_array_equal(np.asarray(msg.known_work).reshape(-1, 3), packets.work[2, known])
-    assert msg.allocator_data[0] == packets.data[2, 0] and list(msg.allocator_data[1:]) == [0.0] * 3
 
 
 def test_an_allocator_that_broadcasts_nothing_sends_rows_without_gossip() -> None:
