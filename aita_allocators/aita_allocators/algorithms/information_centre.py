@@ -14,13 +14,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 
 from aita_allocators.algorithms.caita import CaitaParams
 from aita_allocators.core.aita import AitaState, aita_step
-from aita_allocators.core.demand import demand_from_work
+from aita_allocators.core.demand import demand_from_work, growth
 from aita_allocators.core.interface import Context
-from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, State, is_working
+from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_TASKS, NO_TASK, State, is_working
 
 
 @dataclass
@@ -100,18 +101,11 @@ class InformationCentre:
             self._staged_step = reports.step
         ids = np.asarray(reports.robot_ids, np.int64)
         step = reports.step
-        base = self.view(step)
-        # Each reporter's own news replaces its row in the view it is judged on.
-        old_row = np.zeros((ids.shape[0], N_TASKS), np.int64)
-        was_counted = self._counted(step)[ids] & is_working(self.state[ids]) & (self.task[ids] >= 0)
-        old_row[np.flatnonzero(was_counted), self.task[ids][was_counted]] = 1
-        new_row = np.zeros_like(old_row)
-        now_working = is_working(reports.state) & (reports.task >= 0)
-        new_row[np.flatnonzero(now_working), reports.task[now_working]] = 1
-        supply = base.supply[None, :] - old_row + new_row
-        extra_work = np.maximum(reports.work.astype(np.int64) - self.work[ids].astype(np.int64), 0)
-        total = self.work.sum(axis=0, dtype=np.int64)[None, :] + extra_work
-        demand = demand_from_work(self.context.demand, step, total)
+        initial = self.context.demand.initial
+        demand, supply = _judged_views(ids, np.asarray(reports.task, np.int8), np.asarray(reports.state, np.int8),
+                                       np.asarray(reports.work, np.uint32), self.task, self.state, self.work,
+                                       self.last_report, step, self.context.gone_after, float(initial[0]),
+                                       float(initial[1]), float(initial[2]), growth(self.context.demand, step))
         current = AitaState(np.asarray(reports.state, np.int8).copy(), np.asarray(reports.task, np.int8).copy(),
                             np.asarray(reports.potential, np.int16).copy())
         new = aita_step(current, demand - supply, ids, step, self.context.rng, self.params.aita,
@@ -119,3 +113,43 @@ class InformationCentre:
         self._staged.append((Reports(step, ids, reports.task, reports.state, reports.potential,
                                      np.asarray(reports.work, np.uint32), reports.carrying), new))
         return Replies(robot_ids=ids, task=new.task, state=new.state, potential=new.potential, demand=demand)
+
+
+@nb.njit(cache=True)
+def _judged_views(ids: np.ndarray, r_task: np.ndarray, r_state: np.ndarray, r_work: np.ndarray, task: np.ndarray,
+                  state: np.ndarray, work: np.ndarray, last_report: np.ndarray, step: int, gone_after: int,
+                  initial_0: float, initial_1: float, initial_2: float, grown: float
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """Per reporter, the demand [R, 3] and supply [R, 3] of the committed table with the
+    reporter's own row replaced by its report: supply counts the rows still counted and
+    working, the reporter's old row out and its new one in; demand follows the table's total
+    work plus whatever the report adds (work only grows), in :func:`demand_from_work`'s float
+    operations and order."""
+    supply_base = np.zeros(N_TASKS, np.int64)
+    total = np.zeros(N_TASKS, np.int64)
+    for j in range(task.shape[0]):
+        if last_report[j] >= 0 and step - last_report[j] <= gone_after and state[j] >= FIRST_WORKING_STATE \
+                and task[j] >= 0:
+            supply_base[task[j]] += 1
+        for t in range(N_TASKS):
+            total[t] += work[j, t]
+    rows = ids.shape[0]
+    demand = np.empty((rows, N_TASKS))
+    supply = np.empty((rows, N_TASKS), np.int64)
+    for r in range(rows):
+        j = ids[r]
+        for t in range(N_TASKS):
+            supply[r, t] = supply_base[t]
+        if last_report[j] >= 0 and step - last_report[j] <= gone_after and state[j] >= FIRST_WORKING_STATE \
+                and task[j] >= 0:
+            supply[r, task[j]] -= 1
+        if r_state[r] >= FIRST_WORKING_STATE and r_task[r] >= 0:
+            supply[r, r_task[r]] += 1
+        w = np.empty(N_TASKS)
+        for t in range(N_TASKS):
+            extra = np.int64(r_work[r, t]) - np.int64(work[j, t])
+            w[t] = float(total[t] + max(extra, 0))
+        demand[r, 0] = initial_0 + grown - w[0]
+        demand[r, 1] = initial_1 + w[0] - w[1]
+        demand[r, 2] = initial_2 + w[1] - w[2]
+    return demand, supply
