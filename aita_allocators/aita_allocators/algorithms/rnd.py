@@ -39,6 +39,7 @@ class Rnd(Allocator[RndState, RndParams]):
     name = "rnd"
     Params = RndParams
     broadcasts = False
+    _silent: Packets | None = None
 
     def initial_state(self, robot_ids: np.ndarray) -> RndState:
         """No task yet; the first draw is at step 0."""
@@ -49,11 +50,16 @@ class Rnd(Allocator[RndState, RndParams]):
         """Draw a task for robots whose period is over and that are free."""
         params = self.params
         due = (obs.step >= state.next_draw) & ~obs.carrying & obs.active
+        if not due.any():
+            # Most steps nobody's period is over (600 steps in the thesis): no draws needed.
+            return state, decision_for(state.task)
         drawn = self.rng.integers(Stream.RND_TASK, obs.robot_ids, obs.step, N_TASKS)[:, 0]
         task = np.where(due, drawn, state.task).astype(np.int8)
         next_draw = np.where(due, obs.step + params.period, state.next_draw)
         return RndState(task, next_draw), decision_for(task)
 
     def packets(self, state: RndState) -> Packets:
-        """RND robots do not talk."""
-        return Packets.empty(self.context.roster)
+        """RND robots do not talk (one empty set of packets, never written to)."""
+        if self._silent is None:
+            self._silent = Packets.empty(self.context.roster)
+        return self._silent
