@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -22,9 +23,16 @@ def spin_nodes(make_nodes: Callable[[], Sequence[Any]], args: Sequence[str] | No
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.experimental.events_executor import EventsExecutor
+    from rclpy.signals import SignalHandlerOptions
 
     containment = dds.contain()
-    rclpy.init(args=list(sys.argv if args is None else args))
+    # SIGINT and SIGTERM only ask the loop to stop: raised inside a callback, a
+    # KeyboardInterrupt could break off a half-written bag record, and a second signal (Ctrl-C
+    # reaches the whole group, then the launcher asks again) the bag's finalisation.
+    stop_requested: list[int] = []
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda signum, _frame: stop_requested.append(signum))
+    rclpy.init(args=list(sys.argv if args is None else args), signal_handler_options=SignalHandlerOptions.NO)
     nodes: Sequence[Any] = []
     try:
         nodes = make_nodes()
@@ -33,7 +41,7 @@ def spin_nodes(make_nodes: Callable[[], Sequence[Any]], args: Sequence[str] | No
             executor.add_node(node)
         # Not executor.spin(): in this rclpy (Jazzy wheels) EventsExecutor.spin() busy-waits at
         # 100 % CPU as soon as a node has a timer; spin_once with a timeout sleeps properly.
-        while rclpy.ok():
+        while rclpy.ok() and not stop_requested:
             executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
