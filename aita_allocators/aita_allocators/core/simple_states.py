@@ -6,13 +6,13 @@ import numpy as np
 from aita_allocators.core.interface import Decision
 from aita_allocators.core.vocabulary import N_TASKS, State
 
-# Plain ints: IntEnum attribute access costs a Python call each time, and this runs every step.
-_CORE, _RESTING = int(State.CORE_WORKER), int(State.RESTING)
+# The state of each task label, NO_TASK (-1) first: one lookup, as this runs several times a step.
+_STATE_OF_LABEL = np.array([State.RESTING] + [State.CORE_WORKER] * N_TASKS, np.int8)
 
 
 def state_of(task: np.ndarray) -> np.ndarray:
     """CORE_WORKER where a task is set, RESTING where none."""
-    return np.where(task >= 0, np.int8(_CORE), np.int8(_RESTING))
+    return _STATE_OF_LABEL[np.asarray(task, np.int64) + 1]
 
 
 def decision_for(task: np.ndarray, demand_belief: np.ndarray | None = None) -> Decision:
