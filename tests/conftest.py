@@ -90,3 +90,34 @@ def no_shared_memory_left_behind():
     before = shm_files()
     yield
     clean_shm(before)
+
+
+def _status_batch(seed: int, robots: int, width: int, roster: int = 12):
+    """A batch's decision and broadcasts with random gossip tables (about half the roster
+    known), and its status rows: (ids, decision, packets, rows)."""
+    from aita_allocators.core.interface import Decision, Packets
+    from aita_allocators.ros import status_rows
+
+    rng = np.random.default_rng(seed)
+    ids = rng.choice(roster, robots, replace=False)
+    heard = np.where(rng.random((robots, roster)) < 0.5, rng.integers(0, 100, (robots, roster)), -1)
+    packets = Packets(sender=ids.astype(np.int64), task=rng.integers(-1, 3, (robots, roster)).astype(np.int8),
+                      state=rng.integers(0, 5, (robots, roster)).astype(np.int8),
+                      work=rng.integers(0, 1000, (robots, roster, 3)).astype(np.uint32), heard=heard,
+                      data=rng.random((robots, width)))
+    # Entries never heard carry nothing (the allocators keep them at their defaults).
+    packets.task[heard < 0], packets.state[heard < 0], packets.work[heard < 0] = -1, 0, 0
+    decision = Decision(task=rng.integers(-1, 3, robots).astype(np.int8),
+                        state=rng.integers(0, 5, robots).astype(np.int8), potential=np.zeros((robots, 3), np.int16),
+                        go_home=rng.random(robots) < 0.5, report=np.zeros(robots, bool),
+                        demand_belief=rng.random((robots, 3)))
+    rng = np.random.default_rng(seed + 1)
+    rows = status_rows.table(ids, rng.random(robots) < 0.8, decision, packets, rng.random((robots, 3)),
+                             rng.random(robots) < 0.5, rng.integers(0, 50, (robots, 3)))
+    return ids, decision, packets, rows
+
+
+@pytest.fixture(scope="session")
+def status_batch():
+    """Make a random batch's broadcasts and status rows: ``status_batch(seed, robots, width)``."""
+    return _status_batch

@@ -6,37 +6,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from rclpy.serialization import deserialize_message, serialize_message
 
-from aita_allocators.core.interface import Decision, Packets
+from aita_allocators.core.interface import Packets
 from aita_allocators.ros import status_rows
 from aita_msgs.msg import RobotStatuses
 
-ROSTER = 12
-
-
-def batch(seed: int, robots: int, width: int) -> tuple[np.ndarray, Decision, Packets]:
-    """A batch's decision and broadcasts with random gossip tables (about half the roster known)."""
-    rng = np.random.default_rng(seed)
-    ids = rng.choice(ROSTER, robots, replace=False)
-    heard = np.where(rng.random((robots, ROSTER)) < 0.5, rng.integers(0, 100, (robots, ROSTER)), -1)
-    packets = Packets(sender=ids.astype(np.int64), task=rng.integers(-1, 3, (robots, ROSTER)).astype(np.int8),
-                      state=rng.integers(0, 5, (robots, ROSTER)).astype(np.int8),
-                      work=rng.integers(0, 1000, (robots, ROSTER, 3)).astype(np.uint32), heard=heard,
-                      data=rng.random((robots, width)))
-    # Entries never heard carry nothing (the allocators keep them at their defaults).
-    packets.task[heard < 0], packets.state[heard < 0], packets.work[heard < 0] = -1, 0, 0
-    decision = Decision(task=rng.integers(-1, 3, robots).astype(np.int8),
-                        state=rng.integers(0, 5, robots).astype(np.int8), potential=np.zeros((robots, 3), np.int16),
-                        go_home=rng.random(robots) < 0.5, report=np.zeros(robots, bool),
-                        demand_belief=rng.random((robots, 3)))
-    return ids, decision, packets
-
-
-def rows_of(seed: int, robots: int, width: int) -> tuple[status_rows.StatusTable, Packets]:
-    ids, decision, packets = batch(seed, robots, width)
-    rng = np.random.default_rng(seed + 1)
-    rows = status_rows.table(ids, rng.random(robots) < 0.8, decision, packets, rng.random((robots, 3)),
-                             rng.random(robots) < 0.5, rng.integers(0, 50, (robots, 3)))
-    return rows, packets
+ROSTER = 12  # the roster of the conftest's status_batch
 
 
 def same(a: status_rows.StatusTable, b: status_rows.StatusTable) -> None:
@@ -46,8 +20,9 @@ def same(a: status_rows.StatusTable, b: status_rows.StatusTable) -> None:
 
 @settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 10_000), robots=st.integers(0, ROSTER), width=st.integers(0, 4))
-def test_rows_cross_the_wire_unchanged_and_give_back_the_broadcasts(seed: int, robots: int, width: int) -> None:
-    rows, packets = rows_of(seed, robots, width)
+def test_rows_cross_the_wire_unchanged_and_give_back_the_broadcasts(status_batch, seed: int, robots: int,
+                                                                     width: int) -> None:
+    _, _, packets, rows = status_batch(seed, robots, width)
     wire = serialize_message(RobotStatuses(step=100, statuses=status_rows.rows_message(rows)))
     back = status_rows.table_of(deserialize_message(wire, RobotStatuses).statuses)
     same(rows, back)
@@ -58,8 +33,8 @@ def test_rows_cross_the_wire_unchanged_and_give_back_the_broadcasts(seed: int, r
 
 @settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 10_000), robots=st.integers(1, ROSTER), picks=st.lists(st.integers(0, 100), max_size=6))
-def test_taking_rows_keeps_each_rows_own_gossip(seed: int, robots: int, picks: list[int]) -> None:
-    rows, packets = rows_of(seed, robots, 1)
+def test_taking_rows_keeps_each_rows_own_gossip(status_batch, seed: int, robots: int, picks: list[int]) -> None:
+    _, _, packets, rows = status_batch(seed, robots, 1)
     index = np.array([p % robots for p in picks], np.int64)
     taken = status_rows.packets_of(status_rows.take(rows, index), ROSTER, 1)
     np.testing.assert_array_equal(taken.heard, packets.heard[index])
@@ -69,8 +44,8 @@ def test_taking_rows_keeps_each_rows_own_gossip(seed: int, robots: int, picks: l
     same(halves, rows)
 
 
-def test_an_allocator_that_broadcasts_nothing_sends_rows_without_gossip() -> None:
-    ids, decision, _ = batch(1, 4, 0)
+def test_an_allocator_that_broadcasts_nothing_sends_rows_without_gossip(status_batch) -> None:
+    ids, decision, _, _ = status_batch(1, 4, 0)
     rows = status_rows.table(ids, np.ones(4, bool), decision, Packets.empty(ROSTER), np.zeros((4, 2)),
                              np.zeros(4, bool), np.zeros((4, 3)))
     assert rows.known_count.tolist() == [0] * 4 and rows.known_ids.shape == (0,)

@@ -6,14 +6,10 @@ import numpy as np
 from rclpy.serialization import deserialize_message, serialize_message
 from rosgraph_msgs.msg import Clock
 
-from aita_allocators.core.interface import Decision, Packets
-from aita_allocators.ros import status_rows
 from aita_msgs.msg import DemandSupply, RadioStats, RobotStatus
 from aita_sim.radio import RadioCounts
 from aita_sim.recording import messages
 from aita_sim.recording.cdr import Serializer
-
-ROSTER = 12
 
 
 def fields(msg: object) -> dict:
@@ -39,21 +35,8 @@ def test_clock_demand_supply_and_radio_counts_read_back_as_the_node_sets_message
     assert cdr.clock(55, 0.1) == serialize_message(messages.clock(55, 0.1))
 
 
-def test_a_row_is_the_robots_own_status() -> None:
-    rng = np.random.default_rng(3)
-    robots, width = 5, 1
-    ids = rng.choice(ROSTER, robots, replace=False)
-    heard = np.where(rng.random((robots, ROSTER)) < 0.5, rng.integers(0, 100, (robots, ROSTER)), -1)
-    packets = Packets(sender=ids.astype(np.int64), task=rng.integers(-1, 3, (robots, ROSTER)).astype(np.int8),
-                      state=rng.integers(0, 5, (robots, ROSTER)).astype(np.int8),
-                      work=rng.integers(0, 1000, (robots, ROSTER, 3)).astype(np.uint32), heard=heard,
-                      data=rng.random((robots, width)))
-    decision = Decision(task=rng.integers(-1, 3, robots).astype(np.int8),
-                        state=rng.integers(0, 5, robots).astype(np.int8), potential=np.zeros((robots, 3), np.int16),
-                        go_home=rng.random(robots) < 0.5, report=np.zeros(robots, bool),
-                        demand_belief=rng.random((robots, 3)))
-    rows = status_rows.table(ids, rng.random(robots) < 0.8, decision, packets, rng.random((robots, 3)),
-                             rng.random(robots) < 0.5, rng.integers(0, 50, (robots, 3)))
+def test_a_row_is_the_robots_own_status(status_batch) -> None:
+    ids, decision, packets, rows = status_batch(3, 5, 1)
     written = Serializer().statuses(rows, 77)
     assert [robot for robot, _ in written] == ids.tolist()
     for i, (_, data) in enumerate(written):
