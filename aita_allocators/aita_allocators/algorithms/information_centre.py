@@ -19,7 +19,7 @@ import numpy as np
 
 from aita_allocators.algorithms.caita import CaitaParams
 from aita_allocators.core.aita import AitaState, aita_step
-from aita_allocators.core.demand import demand_from_work, growth
+from aita_allocators.core.demand import demand_from_work, demand_of_totals, growth
 from aita_allocators.core.interface import Context
 from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_TASKS, NO_TASK, State, is_working
 
@@ -115,6 +115,11 @@ class InformationCentre:
         return Replies(robot_ids=ids, task=new.task, state=new.state, potential=new.potential, demand=demand)
 
 
+@nb.njit(cache=True, inline="always")
+def _supplies(task: int, state: int) -> bool:
+    return state >= FIRST_WORKING_STATE and task >= 0
+
+
 @nb.njit(cache=True)
 def _judged_views(ids: np.ndarray, r_task: np.ndarray, r_state: np.ndarray, r_work: np.ndarray, task: np.ndarray,
                   state: np.ndarray, work: np.ndarray, last_report: np.ndarray, step: int, gone_after: int,
@@ -125,31 +130,29 @@ def _judged_views(ids: np.ndarray, r_task: np.ndarray, r_state: np.ndarray, r_wo
     working, the reporter's old row out and its new one in; demand follows the table's total
     work plus whatever the report adds (work only grows), in :func:`demand_from_work`'s float
     operations and order."""
+    n = task.shape[0]
+    counted = np.empty(n, np.bool_)
     supply_base = np.zeros(N_TASKS, np.int64)
     total = np.zeros(N_TASKS, np.int64)
-    for j in range(task.shape[0]):
-        if last_report[j] >= 0 and step - last_report[j] <= gone_after and state[j] >= FIRST_WORKING_STATE \
-                and task[j] >= 0:
+    for j in range(n):
+        counted[j] = last_report[j] >= 0 and step - last_report[j] <= gone_after and _supplies(task[j], state[j])
+        if counted[j]:
             supply_base[task[j]] += 1
         for t in range(N_TASKS):
             total[t] += work[j, t]
     rows = ids.shape[0]
     demand = np.empty((rows, N_TASKS))
     supply = np.empty((rows, N_TASKS), np.int64)
+    w = np.empty(N_TASKS)
     for r in range(rows):
         j = ids[r]
-        for t in range(N_TASKS):
-            supply[r, t] = supply_base[t]
-        if last_report[j] >= 0 and step - last_report[j] <= gone_after and state[j] >= FIRST_WORKING_STATE \
-                and task[j] >= 0:
+        supply[r] = supply_base
+        if counted[j]:
             supply[r, task[j]] -= 1
-        if r_state[r] >= FIRST_WORKING_STATE and r_task[r] >= 0:
+        if _supplies(r_task[r], r_state[r]):
             supply[r, r_task[r]] += 1
-        w = np.empty(N_TASKS)
         for t in range(N_TASKS):
-            extra = np.int64(r_work[r, t]) - np.int64(work[j, t])
-            w[t] = float(total[t] + max(extra, 0))
-        demand[r, 0] = initial_0 + grown - w[0]
-        demand[r, 1] = initial_1 + w[0] - w[1]
-        demand[r, 2] = initial_2 + w[1] - w[2]
+            w[t] = float(total[t] + max(np.int64(r_work[r, t]) - np.int64(work[j, t]), 0))
+        demand[r, 0], demand[r, 1], demand[r, 2] = demand_of_totals(initial_0, initial_1, initial_2, grown, w[0],
+                                                                    w[1], w[2])
     return demand, supply

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 
 from aita_allocators.core.typed_config import require, sub
@@ -43,3 +44,11 @@ def demand_from_work(params: DemandParams, step: int, total_work: np.ndarray) ->
     demand[..., 1] = params.initial[1] + work[..., 0] - work[..., 1]
     demand[..., 2] = params.initial[2] + work[..., 1] - work[..., 2]
     return demand
+
+
+@nb.njit(cache=True, inline="always")
+def demand_of_totals(initial_0: float, initial_1: float, initial_2: float, grown: float, w0: float, w1: float,
+                     w2: float) -> tuple[float, float, float]:
+    """:func:`demand_from_work` for one set of work totals inside compiled loops (the same float
+    operations in the same order; ``grown`` is :func:`growth`)."""
+    return initial_0 + grown - w0, initial_1 + w0 - w1, initial_2 + w1 - w2

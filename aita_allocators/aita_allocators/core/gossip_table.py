@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
-from aita_allocators.core.demand import DemandParams, growth
+from aita_allocators.core.demand import DemandParams, demand_of_totals, growth
 from aita_allocators.core.interface import Inbox, Packets
 from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_TASKS, NO_TASK, State
 
@@ -130,8 +130,6 @@ def _demand(work: np.ndarray, initial_0: float, initial_1: float, initial_2: flo
         for j in range(work.shape[1]):
             for t in range(N_TASKS):
                 total[t] += work[b, j, t]
-        w0, w1, w2 = float(total[0]), float(total[1]), float(total[2])
-        out[b, 0] = initial_0 + grown - w0
-        out[b, 1] = initial_1 + w0 - w1
-        out[b, 2] = initial_2 + w1 - w2
+        out[b, 0], out[b, 1], out[b, 2] = demand_of_totals(initial_0, initial_1, initial_2, grown, float(total[0]),
+                                                           float(total[1]), float(total[2]))
     return out

@@ -18,6 +18,7 @@ from aita_sim.recording import messages
 from aita_sim.recording.bag import BagWriter
 from aita_sim.recording.cdr import Serializer
 from aita_sim.ros import viewers
+from aita_sim.world.arena import Arena
 from aita_sim.world.model import World
 
 
@@ -30,7 +31,7 @@ class StepRecorder:
         self.dt = exp.run.dt
         self.uses_nest = uses_nest(exp.run.allocator)
         self.bag = BagWriter(path, topics.recorded_topics(exp.run.robots, self.uses_nest))
-        self.scene: viewers.Scene | None = None
+        self.scene = viewers.Scene(exp.world.robot.radius, Arena.from_params(exp.world.arena))
         self.cdr = Serializer()
 
     def __enter__(self) -> StepRecorder:
@@ -52,8 +53,6 @@ class StepRecorder:
                        self.cdr.demand_supply(step, self.dt, demand, world.supply(), world.processed()))
         if force_snapshot or step % self.exp.record.snapshot_every == 0:
             snapshot = messages.snapshot(world.state, self.dt)
-            if self.scene is None:
-                self.scene = viewers.Scene(self.exp.world.robot.radius, world.arena)
             self._write(topics.SNAPSHOT, step, snapshot)
             # As the ROS recorder does: the viewers' poses and markers, built from the snapshot.
             poses, markers, resources = viewers.from_snapshot(snapshot, self.dt, self.scene)

@@ -18,6 +18,7 @@ import numpy as np
 from aita_allocators.ros.status_rows import StatusTable
 from aita_sim.radio import RadioCounts
 from aita_sim.recording.bag import typestore
+from aita_sim.recording.messages import stamp_ns
 
 _NO_SEAL = np.zeros(32, np.uint8)
 
@@ -42,8 +43,8 @@ class Serializer:
         self._pose = types["geometry_msgs/msg/Pose2D"]
 
     def _stamp(self, step: int, dt: float) -> Any:
-        ns = int(round(step * dt * 1e9))
-        return self._time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+        sec, nanosec = divmod(stamp_ns(step, dt), 1_000_000_000)
+        return self._time(sec=sec, nanosec=nanosec)
 
     def clock(self, step: int, dt: float) -> bytes:
         """/clock at a step."""

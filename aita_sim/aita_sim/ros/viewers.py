@@ -55,14 +55,15 @@ class Scene:
             marker.color.a = 1.0
             self.robots.append(marker)
         self.markers.markers = self.robots + (_arena_markers(self.arena) if self.arena is not None else [])
+        for marker in self.markers.markers:
+            marker.header = self.poses.header  # one header object: a new stamp there serves all
 
     def poses_and_markers(self, step: int, dt: float, x: np.ndarray, y: np.ndarray, theta: np.ndarray,
                           task: np.ndarray, state: np.ndarray, active: np.ndarray) -> tuple[PoseArray, MarkerArray]:
         """Robot poses and markers at ``step`` (robots, and the arena when the scene has one)."""
         if len(self.robots) != len(x):
             self._grow(len(x))
-        stamp = messages.sim_time(step, dt)
-        self.poses.header.stamp = stamp
+        self.poses.header.stamp = messages.sim_time(step, dt)
         working = is_working(np.asarray(state)) & (np.asarray(task) >= 0)
         half = np.asarray(theta, np.float64) / 2
         for i, (px, py, qz, qw, t, w, a) in enumerate(zip(np.asarray(x, np.float64).tolist(),
@@ -73,11 +74,8 @@ class Scene:
             pose.position.x, pose.position.y = px, py
             pose.orientation.z, pose.orientation.w = qz, qw
             marker = self.robots[i]
-            marker.header = self.poses.header
             marker.action = Marker.ADD if a else Marker.DELETE
             marker.color.r, marker.color.g, marker.color.b = robot_rgb(int(t), bool(w))
-        for marker in self.markers.markers[len(self.robots):]:
-            marker.header = self.poses.header
         return self.poses, self.markers
 
 
