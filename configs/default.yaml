@@ -117,6 +117,9 @@ record:
   # Steps between two recorded robot statuses, and between two world snapshots.
   status_every: 10
   snapshot_every: 50
+  # In-process engine: steps whose messages are kept and then serialised and written together
+  # (faster than one at a time; the bag's bytes are the same).
+  batch_steps: 100
 
 ros:
   # Robot allocator nodes per process in the ROS engine.

@@ -52,10 +52,12 @@ class RecordParams:
 
     status_every: int
     snapshot_every: int
+    batch_steps: int
 
     def validate(self, prefix: str) -> None:
         require(self.status_every >= 1, sub(prefix, "status_every"), "must be >= 1 step")
         require(self.snapshot_every >= 1, sub(prefix, "snapshot_every"), "must be >= 1 step")
+        require(self.batch_steps >= 1, sub(prefix, "batch_steps"), "must be >= 1 step")
 
 
 @dataclass(frozen=True)

@@ -151,7 +151,9 @@ def test_bags_show_the_arena_to_a_replay(tmp_path: Path) -> None:
     last = markers[-1]
     spaces = {m.ns for m in last.markers}
     assert spaces == {"robots", "arena", "nest areas"}
-    assert sum(m.ns == "robots" for m in last.markers) == 4
+    robots = [m for m in last.markers if m.ns == "robots"]
+    assert len(robots) == 1 and len(robots[0].points) == len(robots[0].colors) == 4  # one disc a robot
+    assert np.allclose([(p.x, p.y) for p in robots[0].points], np.stack([snapshot.robot_x, snapshot.robot_y], axis=1))
     assert last.markers[0].header.frame_id == clouds[-1].header.frame_id == "arena"
     cloud = clouds[-1]
     # Read the points as a viewer does: by the fields the cloud declares (7: FLOAT32, 2: UINT8).

@@ -69,11 +69,12 @@ def measure_recorded(robots: int, allocator: str, steps: int) -> dict[str, Any]:
     sim = Simulation(exp)
     for _ in range(min(50, steps)):
         sim.step()
-    with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp, StepRecorder(Path(tmp) / "bag", exp) as recorder:
-        started = time.perf_counter()
-        for _ in range(steps):
-            sim.step(recorder)
-        wall = time.perf_counter() - started
+    with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp:
+        with StepRecorder(Path(tmp) / "bag", exp) as recorder:
+            started = time.perf_counter()
+            for _ in range(steps):
+                sim.step(recorder)
+        wall = time.perf_counter() - started  # the last writes and the bag's closing count too
     recorded = steps / wall
     return {"engine": "inproc", "robots": robots, "allocator": allocator, "steps": steps, "recorded": True,
             "status_every": exp.record.status_every, "steps_per_s": round(recorded, 1),

@@ -6,11 +6,16 @@ each topic is its .msg text with dependencies, as rosbag2 stores it.
 """
 from __future__ import annotations
 
+import struct
+from collections import defaultdict
 from collections.abc import Mapping
+from io import BytesIO
 from pathlib import Path
 
+import numpy as np
 from rosbags.interfaces import Connection, Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
 from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2.storage_mcap import McapWriter, PendingChunk, write_record, write_string
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
 
@@ -46,13 +51,91 @@ def typestore() -> Typestore:
     return store
 
 
+# An MCAP message record: opcode 0x05, record length, then channel id, sequence (0, as
+# rosbags writes it), log time and publish time, then the payload.
+_MESSAGE_RECORD = struct.Struct("<BQHIQQ")
+_MESSAGE_FIELDS = _MESSAGE_RECORD.size - 9
+_CHUNK_BYTES = 2**20  # rosbags' chunk size
+
+
+class _McapStorage(McapWriter):
+    """rosbags' MCAP storage, each message record packed at once: rosbags builds it in a
+    BytesIO of five writes and copies it (~3 us a message; a recorded step writes seven or more
+    messages). The bytes are rosbags' own (a test compares whole files)."""
+
+    def write(self, connection: Connection, timestamp: int, data: bytes | memoryview) -> None:
+        cid = connection.id
+        if timestamp < self.message_start_time:
+            self.message_start_time = timestamp
+        if timestamp > self.message_end_time:
+            self.message_end_time = timestamp
+        self.channel_stats[cid] += 1
+        chunk = self.chunk
+        if timestamp < chunk.message_start_time:
+            chunk.message_start_time = timestamp
+        if timestamp > chunk.message_end_time:
+            chunk.message_end_time = timestamp
+        bio = chunk.bio
+        chunk.msgs[cid].append((timestamp, bio.tell()))
+        bio.write(_MESSAGE_RECORD.pack(0x05, _MESSAGE_FIELDS + len(data), cid, 0, timestamp, timestamp))
+        bio.write(data)
+        if bio.tell() > _CHUNK_BYTES:
+            self.close_chunk()
+
+    def close_chunk(self) -> None:
+        """rosbags' chunk record, its message indexes packed in one call each (rosbags writes
+        two integers a message, one at a time: as much again as writing the messages)."""
+        chunk = self.chunk
+        rec = BytesIO()
+        rec.write(struct.pack("<QQQI", chunk.message_start_time, chunk.message_end_time, chunk.bio.tell(), 0))
+        compressed = self.compressor(chunk.bio.getvalue())
+        write_string(rec, self.compression)
+        rec.write(struct.pack("<Q", len(compressed)))
+        rec.write(compressed)
+        chunk_start = self.bio.tell()
+        write_record(self.bio, 0x06, rec)
+        chunk_end = self.bio.tell()
+        offsets: list[tuple[int, int]] = []
+        for cid, msgs in chunk.msgs.items():
+            offsets.append((cid, self.bio.tell()))
+            index = np.asarray(msgs, np.uint64).tobytes()
+            self.bio.write(struct.pack("<BQHI", 0x07, 6 + len(index), cid, len(index)))
+            self.bio.write(index)
+        rec = BytesIO()
+        rec.write(struct.pack("<QQQQI", chunk.message_start_time, chunk.message_end_time, chunk_start,
+                              chunk_end - chunk_start, len(offsets) * 10))
+        for cid, offset in offsets:
+            rec.write(struct.pack("<HQ", cid, offset))
+        rec.write(struct.pack("<Q", self.bio.tell() - chunk_end))
+        write_string(rec, self.compression)
+        rec.write(struct.pack("<QQ", len(compressed), chunk.bio.tell()))
+        self.chunks.append(rec)
+        self.chunk = PendingChunk(2**63 - 1, 0, BytesIO(), defaultdict(list))
+
+
+class _Writer(Writer):
+    """rosbags' rosbag2 writer on :class:`_McapStorage`, without the per-message check that the
+    connection is one of its own (a list search; :class:`BagWriter` only writes its own)."""
+
+    STORAGE_PLUGINS = {**Writer.STORAGE_PLUGINS, StoragePlugin.MCAP: _McapStorage}
+
+    def write(self, connection: Connection, timestamp: int, data: bytes | memoryview) -> None:
+        assert self.storage is not None
+        self.storage.write(connection, timestamp, data)
+        self.counts[connection.id] += 1
+        if timestamp < self.min_timestamp:
+            self.min_timestamp = timestamp
+        if timestamp > self.max_timestamp:
+            self.max_timestamp = timestamp
+
+
 class BagWriter:
     """A context manager writing serialised messages to a rosbag2 MCAP folder."""
 
     def __init__(self, path: Path, topics: Mapping[str, str]) -> None:
         self.path = Path(path)
         self._store = typestore()
-        self._writer = Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
+        self._writer: Writer = _Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
         self._topics = dict(topics)
         self._connections: dict[str, Connection] = {}
         self.count = 0

@@ -2,7 +2,8 @@
 from the bag's own type definitions (:func:`aita_sim.recording.bag.typestore`).
 
 Both recorders write these: /clock and demand/supply every step, the radio's counts, and
-each robot's RobotStatus at the status decimation. Going through rclpy's message classes
+each robot's RobotStatus at the status decimation; the in-process recorder its snapshots too
+(rclpy took ~0.8 ms a snapshot, these ~40 us). Going through rclpy's message classes
 cost 20-50 us a small message and ~140 us a status (the generated setters and the C
 conversion); the typestore's dataclasses take numpy arrays as they are. Seals are zero, as
 the ROS recorder writes them. The live node set still publishes rclpy messages
@@ -19,6 +20,7 @@ from aita_allocators.ros.status_rows import StatusTable
 from aita_sim.radio import RadioCounts
 from aita_sim.recording.bag import typestore
 from aita_sim.recording.messages import stamp_ns
+from aita_sim.world.model import WorldState
 
 _NO_SEAL = np.zeros(32, np.uint8)
 
@@ -41,6 +43,7 @@ class Serializer:
         self._radio_stats = types["aita_msgs/msg/RadioStats"]
         self._status = types["aita_msgs/msg/RobotStatus"]
         self._pose = types["geometry_msgs/msg/Pose2D"]
+        self._snapshot = types["aita_msgs/msg/WorldSnapshot"]
 
     def _stamp(self, step: int, dt: float) -> Any:
         sec, nanosec = divmod(stamp_ns(step, dt), 1_000_000_000)
@@ -61,6 +64,20 @@ class Serializer:
         """The radio's counters of one step."""
         msg = self._radio_stats(step=step, seal=_NO_SEAL, **counts.as_dict())
         return bytes(self._serialize(msg, "aita_msgs/msg/RadioStats"))
+
+    def snapshot(self, world: WorldState, dt: float) -> tuple[Any, bytes]:
+        """The world's WorldSnapshot now (as :func:`aita_sim.recording.messages.snapshot`
+        builds it) and its bytes; the message serves the viewers' topics built from it."""
+        msg = self._snapshot(
+            step=world.step, seal=_NO_SEAL, stamp=self._stamp(world.step, dt),
+            robot_x=world.pos[:, 0].astype(np.float32), robot_y=world.pos[:, 1].astype(np.float32),
+            robot_theta=world.heading.astype(np.float32), robot_task=world.task.astype(np.int8),
+            robot_state=world.state.astype(np.uint8), robot_carrying=world.carrying >= 0,
+            robot_active=world.active & ~world.failed, robot_distance=world.distance.astype(np.float32),
+            robot_activity_changes=world.activity_changes.astype(np.uint32),
+            robot_task_changes=world.task_changes.astype(np.uint32), resource_x=world.res_pos[:, 0].astype(np.float32),
+            resource_y=world.res_pos[:, 1].astype(np.float32), resource_stage=world.res_stage.astype(np.uint8))
+        return msg, bytes(self._serialize(msg, "aita_msgs/msg/WorldSnapshot"))
 
     def statuses(self, rows: StatusTable, step: int) -> list[tuple[int, bytes]]:
         """Every row as its robot's RobotStatus of ``step``: (robot, CDR bytes)."""

@@ -1,5 +1,5 @@
 """The viewers' topics (RViz, Foxglove): every robot's pose; markers for the arena (its walls
-and nest areas) and the robots (a cylinder each, coloured by the task it works on); and the
+and nest areas) and the robots (a flat disc each, coloured by the task it works on); and the
 resources as one PointCloud2 coloured by stage (packed ``rgb``, as RViz and Foxglove read it,
 plus the ``stage`` itself). The world node publishes them live at ``ros.viewer_every`` (the
 resources with the snapshots); the recorders write them into the bag beside every snapshot,
@@ -32,40 +32,41 @@ def _colour(colour: str, alpha: float = 1.0) -> ColorRGBA:
 
 class Scene:
     """The robots' poses and markers and the arena's markers, built once and updated in place
-    from then on (a Marker costs ~80 us to create; 44 of them made every snapshot the costliest
-    part of recording). What :meth:`poses_and_markers` returns is valid until its next call:
-    publish or serialise it first."""
+    from then on. The robots are one SPHERE_LIST marker, a flat disc per robot in the arena,
+    coloured by its task: a marker per robot cost ~40 us each to serialise, and made the
+    markers the costliest message of a snapshot. What :meth:`poses_and_markers` returns is
+    valid until its next call: publish or serialise it first."""
 
     def __init__(self, robot_radius: float, arena: Arena | None = None) -> None:
-        self.robot_radius = robot_radius
         self.arena = arena
         self.poses = PoseArray()
         self.poses.header.frame_id = FRAME
+        self.robots = Marker(id=0, type=Marker.SPHERE_LIST, action=Marker.ADD, ns="robots")
+        self.robots.scale.x = self.robots.scale.y = 2 * robot_radius
+        self.robots.scale.z = 0.05
+        self.robots.color.a = 1.0
+        self.robots.pose.orientation.w = 1.0
         self.markers = MarkerArray()
-        self.robots: list[Marker] = []
+        self.markers.markers = [self.robots] + (_arena_markers(arena) if arena is not None else [])
+        for marker in self.markers.markers:
+            marker.header = self.poses.header  # one header object: a new stamp there serves all
+        self._points: list[Point] = []
+        self._colours: list[ColorRGBA] = []
 
     def _grow(self, count: int) -> None:
         self.poses.poses = [Pose() for _ in range(count)]
-        self.robots = []
-        for i, pose in enumerate(self.poses.poses):
-            marker = Marker(id=i, type=Marker.CYLINDER, action=Marker.ADD, ns="robots")
-            marker.pose = pose  # the same object as the pose array's: one update serves both
-            marker.scale.x = marker.scale.y = 2 * self.robot_radius
-            marker.scale.z = 0.05
-            marker.color.a = 1.0
-            self.robots.append(marker)
-        self.markers.markers = self.robots + (_arena_markers(self.arena) if self.arena is not None else [])
-        for marker in self.markers.markers:
-            marker.header = self.poses.header  # one header object: a new stamp there serves all
+        self._points = [Point() for _ in range(count)]
+        self._colours = [ColorRGBA(a=1.0) for _ in range(count)]
 
     def poses_and_markers(self, step: int, dt: float, x: np.ndarray, y: np.ndarray, theta: np.ndarray,
                           task: np.ndarray, state: np.ndarray, active: np.ndarray) -> tuple[PoseArray, MarkerArray]:
         """Robot poses and markers at ``step`` (robots, and the arena when the scene has one)."""
-        if len(self.robots) != len(x):
+        if len(self.poses.poses) != len(x):
             self._grow(len(x))
         self.poses.header.stamp = messages.sim_time(step, dt)
         working = is_working(np.asarray(state)) & (np.asarray(task) >= 0)
         half = np.asarray(theta, np.float64) / 2
+        shown = 0
         for i, (px, py, qz, qw, t, w, a) in enumerate(zip(np.asarray(x, np.float64).tolist(),
                                                             np.asarray(y, np.float64).tolist(), np.sin(half).tolist(),
                                                             np.cos(half).tolist(), np.asarray(task).tolist(),
@@ -73,9 +74,13 @@ class Scene:
             pose = self.poses.poses[i]
             pose.position.x, pose.position.y = px, py
             pose.orientation.z, pose.orientation.w = qz, qw
-            marker = self.robots[i]
-            marker.action = Marker.ADD if a else Marker.DELETE
-            marker.color.r, marker.color.g, marker.color.b = robot_rgb(int(t), bool(w))
+            if a:  # robots out of the arena are not drawn
+                point, colour = self._points[shown], self._colours[shown]
+                point.x, point.y = px, py
+                colour.r, colour.g, colour.b = robot_rgb(int(t), bool(w))
+                shown += 1
+        self.robots.points = self._points[:shown]
+        self.robots.colors = self._colours[:shown]
         return self.poses, self.markers
 
 

@@ -72,6 +72,16 @@ def test_same_config_and_seed_give_identical_bag_content(tmp_path, experiment) -
     assert _digest(c) != _digest(a)
 
 
+def test_writing_in_batches_of_steps_gives_the_bag_written_a_step_at_a_time(tmp_path, experiment) -> None:
+    base = ["run.robots=15", "run.max_steps=333", "run.target_processed=null", "record.snapshot_every=40"]
+    a, _ = run_to(tmp_path / "a", experiment(*base, "record.batch_steps=1"))
+    b, _ = run_to(tmp_path / "b", experiment(*base, "record.batch_steps=100"))
+    assert _digest(a) == _digest(b)
+    with AnyReader([b]) as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+    assert counts["/clock"] == 334 and counts["/world/snapshot"] == 10  # 0, 40 .. 320, the end
+
+
 def test_the_bag_is_a_rosbag2_mcap_folder_readable_by_mcap_and_rosbags(tmp_path, experiment) -> None:
     from mcap.reader import make_reader
     from mcap_ros2.decoder import DecoderFactory

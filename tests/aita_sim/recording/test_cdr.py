@@ -35,6 +35,20 @@ def test_clock_demand_supply_and_radio_counts_read_back_as_the_node_sets_message
     assert cdr.clock(55, 0.1) == serialize_message(messages.clock(55, 0.1))
 
 
+def test_a_snapshot_is_the_bytes_the_world_node_publishes(experiment) -> None:
+    from aita_sim.engine.inproc import Simulation
+
+    sim = Simulation(experiment("run.robots=12", "run.allocator=daita"))
+    for _ in range(300):  # robots moved, carry, changed activity; resources moved on
+        sim.step()
+    state = sim.world.state
+    state.failed[2] = True
+    msg, data = Serializer().snapshot(state, 0.1)
+    assert data == serialize_message(messages.snapshot(state, 0.1))
+    assert msg.step == 300 and len(msg.resource_stage) == state.res_stage.shape[0]
+    assert (state.carrying >= 0).any() and (state.activity_changes > 0).any() and (state.res_stage > 0).any()
+
+
 def test_a_row_is_the_robots_own_status(status_batch) -> None:
     ids, decision, packets, rows = status_batch(3, 5, 1)
     written = Serializer().statuses(rows, 77)
