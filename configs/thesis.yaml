@@ -6,8 +6,11 @@ extends: default.yaml
 # Statuses every 50 steps (5 s) instead of 10 keep 310 recorded runs affordable: the completion
 # and squared-error metrics come from the per-step demand/supply and are not affected; the
 # labour and perception series are sampled 5 times more coarsely.
+# Snapshots every 500 steps (50 s) instead of 50: the metrics read only a run's last snapshot
+# (its counters are cumulative); a replay shows the arena every 50 s.
 record:
   status_every: 50
+  snapshot_every: 500
 
 sweep:
   seeds: [0, 1, 2, 3, 4]

@@ -9,7 +9,7 @@ from typing import Any
 import yaml
 
 from aita_allocators.ros.pinning import read_rejections
-from aita_sim.analysis.summary import summary_from_bag
+from aita_sim.analysis.summary import RunSeries, read_series, summarise
 from aita_sim.config import Experiment
 
 BAG = "bag"
@@ -28,11 +28,12 @@ def prepare(out: Path, exp: Experiment) -> Path:
     return out / BAG
 
 
-def write_summary(out: Path, exp: Experiment, engine: str, wall_s: float, interrupted: bool = False
-                  ) -> dict[str, Any]:
-    """Compute the summary from the bag and write summary.json (``interrupted``: of the part
-    of the run that ran before a signal stopped it)."""
-    summary = summary_from_bag(Path(out) / BAG, exp.run.target_processed)
+def write_summary(out: Path, exp: Experiment, engine: str, wall_s: float, interrupted: bool = False,
+                  series: RunSeries | None = None) -> dict[str, Any]:
+    """Compute the summary from the bag (or from its ``series``, already read) and write
+    summary.json (``interrupted``: of the part of the run that ran before a signal stopped it)."""
+    series = read_series(Path(out) / BAG) if series is None else series
+    summary = summarise(series, exp.run.target_processed)
     summary.update({"wall_s": round(wall_s, 3), "robots": exp.run.robots, "allocator": exp.run.allocator,
                     "seed": exp.run.seed, "engine": engine,
                     # Messages the run's processes dropped, per topic (foreign, malformed or stale).

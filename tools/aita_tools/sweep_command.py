@@ -76,10 +76,12 @@ def run_point(config: dict[str, Any], folder: str, engine: str) -> dict[str, Any
         from aita_sim.engine import inproc
 
         wall = inproc.run(exp, bag, progress=False).wall_s
-    summary = run_folder.write_summary(out, exp, engine, wall)
-    from aita_sim.analysis.metrics import metrics_from_bag
+    from aita_sim.analysis.metrics import write_metrics
+    from aita_sim.analysis.summary import read_series
 
-    metrics_from_bag(bag, out / "metrics", exp.run.target_processed)  # the series the figures need
+    series = read_series(bag)  # read once, for the summary and the series the figures need
+    summary = run_folder.write_summary(out, exp, engine, wall, series=series)
+    write_metrics(series, exp.run.target_processed, out / "metrics")
     return summary
 
 

@@ -1,7 +1,8 @@
 """The run summary (``summary.json``), computed from the bag.
 
 Reads the bag once: demand and supply and radio counts (recorded every step), robot
-statuses (every ``record.status_every`` steps) and the last world snapshot.
+statuses (every ``record.status_every`` steps) and the last world snapshot (only that one
+is decoded).
 """
 from __future__ import annotations
 
@@ -60,9 +61,15 @@ def read_series(bag: Path) -> RunSeries:
         with AnyReader([bag]) as reader:
             # Only the topics the summary reads (the viewers' markers are most of a bag's bytes).
             wanted = [c for c in reader.connections if c.topic in _SUMMARY_TOPICS or _STATUS.match(c.topic)]
-            for connection, _, raw in reader.messages(connections=wanted):
-                msg: Any = reader.deserialize(raw, connection.msgtype)
+            last_snapshot: tuple[int, Any, bytes] | None = None
+            for connection, stamp, raw in reader.messages(connections=wanted):
                 topic = connection.topic
+                if topic == topics.SNAPSHOT:
+                    # Only the last one is read (its counters are cumulative): decoded at the end.
+                    if last_snapshot is None or stamp >= last_snapshot[0]:
+                        last_snapshot = (stamp, connection, raw)
+                    continue
+                msg: Any = reader.deserialize(raw, connection.msgtype)
                 if topic == topics.DEMAND_SUPPLY:
                     steps.append(msg.step)
                     demand.append(np.asarray(msg.demand, np.float64))
@@ -72,14 +79,13 @@ def read_series(bag: Path) -> RunSeries:
                     for key in radio:
                         radio[key] += int(getattr(msg, key))
                     radio_rows.append([msg.step] + [int(getattr(msg, key)) for key in radio])
-                elif topic == topics.SNAPSHOT:
-                    if final is None or msg.step >= final.step:
-                        final = msg
                 elif topic == topics.NEST_VIEW:
                     nest[msg.step] = np.asarray(msg.demand, np.float64)
                 elif _STATUS.match(topic):
                     beliefs.setdefault(msg.step, []).append(np.asarray(msg.demand_belief, np.float64))
                     doing.setdefault(msg.step, []).append((int(msg.task), int(msg.state)))
+            if last_snapshot is not None:
+                final = reader.deserialize(last_snapshot[2], last_snapshot[1].msgtype)
     except BagError:
         raise
     except Exception as error:  # noqa: BLE001 - rosbags raises many kinds for broken files
