@@ -22,7 +22,7 @@ import numpy as np
 
 from aita_allocators.core.feedback import FeedbackParams
 from aita_allocators.core.feedback import lack as feedback_lack
-from aita_allocators.core.random import CounterRandom, Stream
+from aita_allocators.core.random import CounterRandom, Stream, uniform_at
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import NO_TASK, State
 
@@ -169,9 +169,51 @@ def aita_step(current: AitaState, deficit: np.ndarray, robots: np.ndarray, step:
               rng: CounterRandom, params: AitaParams, active: np.ndarray | None = None) -> AitaState:
     """Feedback from each robot's believed deficit ``[B, T]``, then one :func:`aita_round`,
     with every coin keyed by (robot, step)."""
+    feedback = params.feedback
+    robots = np.asarray(robots, np.int64)
+    batch = robots.shape[0]
+    active_arr = np.ones(batch, np.bool_) if active is None else np.asarray(active, np.bool_)
+    if feedback.kind in _FUSED_FEEDBACK:
+        # Draws, feedback and round in one compiled call (a batch of one, as each ROS robot
+        # node runs it, spent ~14 us in a dozen array calls around the round; now ~3).
+        state, task, rho = _step(current.state, current.task, current.potential, np.asarray(deficit, np.float64),
+                                 robots, int(step), rng.seed_key, _FUSED_FEEDBACK[feedback.kind],
+                                 feedback.lack_at_zero, float(feedback.gamma), params.potential_max,
+                                 _RULE_CODES[params.potential_rule], POTENTIAL_CEILING, params.p_join,
+                                 params.p_reserve_to_temp, active_arr)
+        return AitaState(state, task, rho)
     tasks = deficit.shape[1]
-    u_feedback = rng.uniform(Stream.FEEDBACK, robots, step, tasks) if params.feedback.needs_random else None
-    lack = feedback_lack(deficit, params.feedback, u_feedback)
+    u_feedback = rng.uniform(Stream.FEEDBACK, robots, step, tasks) if feedback.needs_random else None
+    lack = feedback_lack(deficit, feedback, u_feedback)
     # One keyed draw of three uniforms: the join coin, the candidate choice, the reserve coin.
     coins = rng.uniform(Stream.AITA, robots, step, 3)
-    return aita_round(current, lack, coins[:, 0], coins[:, 1], coins[:, 2], params, active)
+    return aita_round(current, lack, coins[:, 0], coins[:, 1], coins[:, 2], params, active_arr)
+
+
+# Feedback kinds the compiled step computes itself (the sigmoid keeps numpy's exp, so its
+# answers stay numpy's to the last bit).
+_FUSED_FEEDBACK = {"exact": 0, "threshold": 1}
+_STREAM_FEEDBACK, _STREAM_AITA = int(Stream.FEEDBACK), int(Stream.AITA)
+
+
+@nb.njit(cache=True)
+def _step(state: np.ndarray, task: np.ndarray, rho: np.ndarray, deficit: np.ndarray, robots: np.ndarray, step: int,
+          seed_key: np.uint64, feedback: int, lack_at_zero: bool, gamma: float, top: int, rule: int, ceiling: int,
+          p_join: float, p_reserve: float, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`aita_step` for exact or threshold feedback: the same keyed draws
+    (``uniform_at`` is ``CounterRandom.uniform`` one number at a time), then :func:`_round`."""
+    batch, tasks = deficit.shape
+    lack = np.empty((batch, tasks), np.bool_)
+    u_join, u_choice, u_reserve = np.empty(batch), np.empty(batch), np.empty(batch)
+    for b in range(batch):
+        robot = robots[b]
+        for t in range(tasks):
+            q = deficit[b, t]
+            if feedback == 1 and abs(q) <= gamma:
+                lack[b, t] = uniform_at(seed_key, _STREAM_FEEDBACK, robot, step, t, 0) < 0.5
+            else:
+                lack[b, t] = q >= 0 if lack_at_zero else q > 0
+        u_join[b] = uniform_at(seed_key, _STREAM_AITA, robot, step, 0, 0)
+        u_choice[b] = uniform_at(seed_key, _STREAM_AITA, robot, step, 1, 0)
+        u_reserve[b] = uniform_at(seed_key, _STREAM_AITA, robot, step, 2, 0)
+    return _round(state, task, rho, lack, u_join, u_choice, u_reserve, top, rule, ceiling, p_join, p_reserve, active)

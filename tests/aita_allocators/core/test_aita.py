@@ -203,3 +203,31 @@ def test_the_compiled_round_equals_the_vectorised_algorithm(aita_params, rule) -
         for name in ("state", "task", "potential"):
             np.testing.assert_array_equal(getattr(got, name), getattr(want, name), err_msg=name)
             assert getattr(got, name).dtype == getattr(want, name).dtype
+
+
+@pytest.mark.parametrize("kind", ["exact", "threshold"])
+@pytest.mark.parametrize("lack_at_zero", [False, True])
+def test_the_compiled_step_draws_and_decides_as_the_feedback_and_the_round(aita_params, kind, lack_at_zero) -> None:
+    """aita_step's one compiled call equals its parts: keyed draws, feedback, round."""
+    from aita_allocators.core.feedback import lack as feedback_lack
+    from aita_allocators.core.random import Stream
+
+    params = replace(aita_params, feedback=replace(aita_params.feedback, kind=kind, lack_at_zero=lack_at_zero,
+                                                   gamma=1.0))
+    rng, draws = CounterRandom(11), np.random.default_rng(3)
+    for step in range(150):
+        batch = int(draws.integers(1, 25))
+        robots = draws.choice(1000, batch, replace=False)
+        states = draws.integers(0, 5, batch).astype(np.int8)
+        current = AitaState(states, np.where(states == State.RESTING, NO_TASK, draws.integers(0, 3, batch)).astype(
+            np.int8), draws.integers(0, 4, (batch, 3)).astype(np.int16))
+        # Deficits on and around the thresholds, and unknown ones (NaN: no belief yet).
+        deficit = draws.choice([-2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 3.0, np.nan], (batch, 3))
+        active = draws.random(batch) < 0.8
+        got = aita_step(current, deficit, robots, step, rng, params, active)
+        u = rng.uniform(Stream.FEEDBACK, robots, step, 3) if kind != "exact" else None
+        coins = rng.uniform(Stream.AITA, robots, step, 3)
+        want = aita_round(current, feedback_lack(deficit, params.feedback, u), coins[:, 0], coins[:, 1], coins[:, 2],
+                          params, active)
+        for name in ("state", "task", "potential"):
+            np.testing.assert_array_equal(getattr(got, name), getattr(want, name), err_msg=name)
