@@ -106,8 +106,9 @@ class InformationCentre:
                                        np.asarray(reports.work, np.uint32), self.task, self.state, self.work,
                                        self.last_report, step, self.context.gone_after, float(initial[0]),
                                        float(initial[1]), float(initial[2]), growth(self.context.demand, step))
-        current = AitaState(np.asarray(reports.state, np.int8).copy(), np.asarray(reports.task, np.int8).copy(),
-                            np.asarray(reports.potential, np.int16).copy())
+        # aita_step returns new arrays and leaves these as they are.
+        current = AitaState(np.asarray(reports.state, np.int8), np.asarray(reports.task, np.int8),
+                            np.asarray(reports.potential, np.int16))
         new = aita_step(current, demand - supply, ids, step, self.context.rng, self.params.aita,
                         active=~np.asarray(reports.carrying, bool))
         self._staged.append((Reports(step, ids, reports.task, reports.state, reports.potential,
