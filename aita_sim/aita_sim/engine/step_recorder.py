@@ -66,8 +66,8 @@ class StepRecorder:
             self.flush()
         self._steps_pending += 1
         step = world.state.step
-        self._pending.append(partial(self._per_step, step, np.array(demand, np.float64), world.supply(),
-                                     world.processed()))
+        # ``demand`` and the supply are new arrays each step: kept as they are.
+        self._pending.append(partial(self._per_step, step, demand, world.supply(), world.processed()))
         if force_snapshot or step % self.exp.record.snapshot_every == 0:
             self._pending.append(partial(self._snapshot, *self.cdr.snapshot(world.state, self.dt)))
 

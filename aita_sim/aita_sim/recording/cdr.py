@@ -55,14 +55,14 @@ class Serializer:
 
     def demand_supply(self, step: int, dt: float, demand: np.ndarray, supply: np.ndarray, processed: int) -> bytes:
         """True (or the nest's) demand and supply at a step."""
-        msg = self._demand_supply(step=step, seal=_NO_SEAL, stamp=self._stamp(step, dt),
-                                  demand=np.asarray(demand, np.float64), supply=np.asarray(supply, np.uint16),
-                                  processed=int(processed))
+        msg = self._demand_supply(step, _NO_SEAL, self._stamp(step, dt), np.asarray(demand, np.float64),
+                                  np.asarray(supply, np.uint16), int(processed))
         return bytes(self._serialize(msg, "aita_msgs/msg/DemandSupply"))
 
     def radio_stats(self, step: int, counts: RadioCounts) -> bytes:
         """The radio's counters of one step."""
-        msg = self._radio_stats(step=step, seal=_NO_SEAL, **counts.as_dict())
+        msg = self._radio_stats(step, _NO_SEAL, counts.sent, counts.lost, counts.out_of_range,
+                                counts.dropped_capacity, counts.delivered)
         return bytes(self._serialize(msg, "aita_msgs/msg/RadioStats"))
 
     def snapshot(self, world: WorldState, dt: float) -> tuple[Any, bytes]:
