@@ -64,14 +64,17 @@ def main(args: argparse.Namespace) -> int:
         reached = f" at step {summary['steps']}" if summary else ""
         print(f"aita run: interrupted{reached}; partial run in {out}", file=sys.stderr)
         return interrupted.exit_code
-    summary = run_folder.write_summary(out, exp, args.engine, wall)
+    from aita_sim.analysis.summary import read_series
+
+    series = read_series(bag)  # once, for the summary and the time-series figure
+    summary = run_folder.write_summary(out, exp, args.engine, wall, series=series)
     figures = []
     if not args.no_figures:
         from aita_tools.figures.arena import arena_from_bag
         from aita_tools.figures.timeseries import timeseries_from_bag
 
         figures = [arena_from_bag(bag, out / run_folder.FIGURES / "arena.png"),
-                   timeseries_from_bag(bag, out / run_folder.FIGURES / "timeseries.png")]
+                   timeseries_from_bag(bag, out / run_folder.FIGURES / "timeseries.png", series)]
     print(json.dumps(summary, indent=2))
     print(f"run folder: {out}", file=sys.stderr)
     for figure in figures:

@@ -68,10 +68,10 @@ class GossipAllocator(Allocator[GS, P]):
         dominate the cost)."""
         self.hear(state, obs)
         table = state.memory
-        table.merge(self.accept(state, obs))
-        task, aita_state = self.labels(state)
-        table.note_self(obs.step, task, aita_state, obs.work_done)
-        belief = Belief(table, obs.step, self.context.gone_after, table.demand(obs.step, self.context.demand))
+        inbox = self.accept(state, obs)
+        task, aita_state = self.labels(state)  # of the allocator's state, not of the table
+        demand = table.refresh(inbox, obs.step, task, aita_state, obs.work_done, self.context.demand)
+        belief = Belief(table, obs.step, self.context.gone_after, demand)
         free = self.free(obs) & (obs.step % self.round_period() == 0)
         state = self.act(state, obs, belief, free)
         task, aita_state = self.labels(state)

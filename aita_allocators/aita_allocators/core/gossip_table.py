@@ -55,6 +55,17 @@ class GossipTable:
         _note_self(self.robot_ids, step, np.asarray(task, np.int8), np.asarray(state, np.int8),
                    np.asarray(work, np.uint32), self.task, self.state, self.work, self.heard)
 
+    def refresh(self, inbox: Inbox, step: int, task: np.ndarray, state: np.ndarray, work: np.ndarray,
+                params: DemandParams) -> np.ndarray:
+        """:meth:`merge`, then :meth:`note_self`, then :meth:`demand`, in one compiled call
+        (each robot's step begins so; three calls cost a robot node more than the work)."""
+        packets = inbox.packets
+        return _refresh(np.asarray(inbox.packet, np.int64), packets.task, packets.state, packets.work, packets.heard,
+                        self.robot_ids, step, np.asarray(task, np.int8), np.asarray(state, np.int8),
+                        np.asarray(work, np.uint32), self.task, self.state, self.work, self.heard,
+                        float(params.initial[0]), float(params.initial[1]), float(params.initial[2]),
+                        growth(params, step))
+
     def counted(self, step: int, gone_after: int) -> np.ndarray:
         """[B, N]: robots that still count as supply (heard of within ``gone_after`` steps)."""
         return (self.heard >= 0) & (step - self.heard <= gone_after)
@@ -133,3 +144,13 @@ def _demand(work: np.ndarray, initial_0: float, initial_1: float, initial_2: flo
         out[b, 0], out[b, 1], out[b, 2] = demand_of_totals(initial_0, initial_1, initial_2, grown, float(total[0]),
                                                            float(total[1]), float(total[2]))
     return out
+
+
+@nb.njit(cache=True)
+def _refresh(packet: np.ndarray, p_task: np.ndarray, p_state: np.ndarray, p_work: np.ndarray, p_heard: np.ndarray,
+             robot_ids: np.ndarray, step: int, task: np.ndarray, state: np.ndarray, work: np.ndarray,
+             t_task: np.ndarray, t_state: np.ndarray, t_work: np.ndarray, t_heard: np.ndarray, initial_0: float,
+             initial_1: float, initial_2: float, grown: float) -> np.ndarray:
+    _merge(packet, p_task, p_state, p_work, p_heard, t_task, t_state, t_work, t_heard)
+    _note_self(robot_ids, step, task, state, work, t_task, t_state, t_work, t_heard)
+    return _demand(t_work, initial_0, initial_1, initial_2, grown)

@@ -81,3 +81,28 @@ def test_the_believed_demand_is_demand_from_work_of_the_summed_table() -> None:
         step = int(rng.integers(0, 100_000))
         expected = demand_from_work(params, step, table.work.sum(axis=1, dtype=np.int64))
         np.testing.assert_array_equal(table.demand(step, params), expected)
+
+
+def test_a_refresh_is_a_merge_then_a_self_note_then_the_demand() -> None:
+    """The one compiled call every gossip step begins with equals its three parts, packets
+    that are views of the very tables included."""
+    rng = np.random.default_rng(8)
+    params = DemandParams(initial=(30.0, 2.0, 0.0), increase=1.5, period=7)
+    roster = 12
+    for step in range(1, 60):
+        ids = rng.choice(roster, int(rng.integers(1, roster)), replace=False)
+        table = GossipTable.initial(ids, roster)
+        table.task[:] = rng.integers(-1, 3, table.task.shape)
+        table.state[:] = rng.integers(0, 5, table.state.shape)
+        table.work[:] = rng.integers(0, 50, table.work.shape)
+        table.heard[:] = rng.integers(-1, step, table.heard.shape)
+        packet = np.where(rng.random(ids.shape[0]) < 0.7, rng.integers(0, ids.shape[0], ids.shape[0]), -1)
+        task, state = rng.integers(-1, 3, ids.shape[0]), rng.integers(0, 5, ids.shape[0])
+        work = rng.integers(0, 80, (ids.shape[0], 3))
+        parts = table.copy()
+        parts.merge(Inbox(packet=packet, packets=parts.packets()))
+        parts.note_self(step, task, state, work)
+        demand = table.refresh(Inbox(packet=packet, packets=table.packets()), step, task, state, work, params)
+        np.testing.assert_array_equal(demand, parts.demand(step, params))
+        for name in ("task", "state", "work", "heard"):
+            np.testing.assert_array_equal(getattr(table, name), getattr(parts, name), err_msg=name)

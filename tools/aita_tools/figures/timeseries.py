@@ -4,6 +4,7 @@ per task at each recorded status step)."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import yaml
 
@@ -11,15 +12,19 @@ from aita_sim.palette import IDLE_COLOUR, TASK_COLOURS, TASK_LABELS
 from aita_tools.errors import UserError
 from aita_tools.figures.canvas import plt, save, smooth, symlog_axis
 
+if TYPE_CHECKING:
+    from aita_sim.analysis.summary import RunSeries
 
-def timeseries_from_bag(bag: Path, out: Path) -> Path:
-    """Draw the run's time series into ``out`` (PNG)."""
+
+def timeseries_from_bag(bag: Path, out: Path, series: RunSeries | None = None) -> Path:
+    """Draw the run's time series into ``out`` (PNG); ``series``: the bag's, already read."""
     from aita_sim.analysis.summary import BagError, read_series
 
-    try:
-        series = read_series(bag)
-    except BagError as error:
-        raise UserError(str(error)) from None
+    if series is None:
+        try:
+            series = read_series(bag)
+        except BagError as error:
+            raise UserError(str(error)) from None
     if series.steps.size == 0:
         raise UserError(f"{bag}: no demand/supply recorded")
     config_file = Path(bag).parent / "config.yaml"
