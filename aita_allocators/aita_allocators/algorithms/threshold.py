@@ -17,7 +17,7 @@ import numpy as np
 from aita_allocators.core.gossip import Belief, GossipAllocator, task_labels
 from aita_allocators.core.gossip_table import GossipTable
 from aita_allocators.core.interface import Observation
-from aita_allocators.core.random import Stream
+from aita_allocators.core.random import Stream, uniform_at
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import N_TASKS, NO_TASK
 
@@ -69,15 +69,34 @@ class ResponseThreshold(GossipAllocator[ThresholdState, ThresholdParams]):
     def act(self, state: ThresholdState, obs: Observation, belief: Belief, free: np.ndarray) -> ThresholdState:
         """Engage or quit by threshold; learn thresholds if reinforced."""
         p = self.params
-        ids, step = obs.robot_ids, obs.step
-        considered = self.rng.integers(Stream.THRESHOLD_TASK, ids, step, N_TASKS)[:, 0]
-        u_engage = self.rng.uniform(Stream.THRESHOLD_ENGAGE, ids, step)[:, 0]
-        u_quit = self.rng.uniform(Stream.THRESHOLD_QUIT, ids, step)[:, 0]
         deficit = np.asarray(belief.deficit(), np.float64)
-        task, theta = _act(state.task, state.theta, deficit, np.asarray(free, np.bool_), considered, u_engage,
-                           u_quit, p.p_quit, p.thresholds == "reinforced", p.learn, p.forget, p.theta_min,
-                           p.theta_max)
+        task, theta = _drawn_act(self.rng.seed_key, np.asarray(obs.robot_ids, np.int64), int(obs.step), state.task,
+                                 state.theta, deficit, np.asarray(free, np.bool_), p.p_quit,
+                                 p.thresholds == "reinforced", p.learn, p.forget, p.theta_min, p.theta_max)
         return ThresholdState(task, theta, state.memory)
+
+
+_STREAM_TASK, _STREAM_ENGAGE, _STREAM_QUIT = (int(s) for s in (Stream.THRESHOLD_TASK, Stream.THRESHOLD_ENGAGE,
+                                                               Stream.THRESHOLD_QUIT))
+
+
+@nb.njit(cache=True)
+def _drawn_act(seed_key: np.uint64, robots: np.ndarray, step: int, task: np.ndarray, theta: np.ndarray,
+               deficit: np.ndarray, free: np.ndarray, p_quit: float, reinforced: bool, learn: float, forget: float,
+               theta_min: float, theta_max: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_act` with its keyed draws made here, one number at a time (``uniform_at`` is
+    ``CounterRandom.uniform``; the considered task is ``CounterRandom.integers``' truncation):
+    three draw calls cost a robot node more than the round."""
+    batch = robots.shape[0]
+    considered = np.empty(batch, np.int64)
+    u_engage, u_quit = np.empty(batch), np.empty(batch)
+    for b in range(batch):
+        r = robots[b]
+        considered[b] = min(int(uniform_at(seed_key, _STREAM_TASK, r, step, 0, 0) * N_TASKS), N_TASKS - 1)
+        u_engage[b] = uniform_at(seed_key, _STREAM_ENGAGE, r, step, 0, 0)
+        u_quit[b] = uniform_at(seed_key, _STREAM_QUIT, r, step, 0, 0)
+    return _act(task, theta, deficit, free, considered, u_engage, u_quit, p_quit, reinforced, learn, forget,
+                theta_min, theta_max)
 
 
 @nb.njit(cache=True)

@@ -111,3 +111,26 @@ def test_the_compiled_threshold_round_equals_the_array_form(reinforced: bool) ->
         for g, w in zip(threshold_act(*args), threshold_round_as_arrays(*args)):
             np.testing.assert_array_equal(g, w)
             assert g.dtype == w.dtype
+
+
+def test_the_threshold_round_draws_as_the_run_generator_does() -> None:
+    """The compiled round's own draws are CounterRandom's (integers for the considered task,
+    uniforms for the engage and quit coins), robot by robot."""
+    from aita_allocators.algorithms.threshold import _act as threshold_act
+    from aita_allocators.algorithms.threshold import _drawn_act
+    from aita_allocators.core.random import CounterRandom, Stream
+
+    generator, rng = CounterRandom(4), np.random.default_rng(12)
+    for step in range(200):
+        b = int(rng.integers(1, 25))
+        robots = rng.choice(500, b, replace=False).astype(np.int64)
+        task = rng.integers(-1, 3, b).astype(np.int8)
+        theta, deficit, free = rng.uniform(0, 10, (b, 3)), rng.uniform(-5, 5, (b, 3)), rng.random(b) < 0.8
+        rest = (0.3, True, 0.5, 0.1, 1.0, 8.0)
+        got = _drawn_act(generator.seed_key, robots, step, task, theta, deficit, free, *rest)
+        considered = generator.integers(Stream.THRESHOLD_TASK, robots, step, 3)[:, 0]
+        want = threshold_act(task, theta, deficit, free, considered,
+                             generator.uniform(Stream.THRESHOLD_ENGAGE, robots, step)[:, 0],
+                             generator.uniform(Stream.THRESHOLD_QUIT, robots, step)[:, 0], *rest)
+        for g, w in zip(got, want):
+            np.testing.assert_array_equal(g, w)
