@@ -26,7 +26,7 @@ import numpy as np
 from aita_allocators.core.gossip import Belief, GossipAllocator, task_labels
 from aita_allocators.core.gossip_table import GossipTable
 from aita_allocators.core.interface import Observation
-from aita_allocators.core.random import Stream
+from aita_allocators.core.random import Stream, uniform_at
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import N_TASKS
 
@@ -117,6 +117,9 @@ class PsiState:
     # This step's packets, read before the merge: each sender's age and task.
     x_heard: np.ndarray = field(default_factory=lambda: np.zeros(0))
     task_heard: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    # The interval of each age, worked out once per state (a step asks for it three times;
+    # a round makes a new state, it never changes the ages of one).
+    task: np.ndarray | None = None
 
 
 class Psi(GossipAllocator[PsiState, PsiParams]):
@@ -161,16 +164,18 @@ class Psi(GossipAllocator[PsiState, PsiParams]):
 
     def labels(self, state: PsiState) -> tuple[np.ndarray, np.ndarray]:
         """The task is the interval of the age."""
-        return task_labels(self.task_of(state.x))
+        if state.task is None:
+            state.task = self.task_of(state.x)
+        return task_labels(state.task)
 
     def act(self, state: PsiState, obs: Observation, belief: Belief, free: np.ndarray) -> PsiState:
         """Tighten the bounds on what was heard, move, forget; the task follows the age."""
         c = self._c
-        u_move = self.rng.uniform(Stream.PSI_MOVE, obs.robot_ids, obs.step)[:, 0]
-        x, x_low, x_high = _act(state.x, state.x_low, state.x_high, np.asarray(free, np.bool_),
-                                np.asarray(obs.inbox.packet >= 0, np.bool_), state.x_heard,
-                                np.asarray(state.task_heard, np.int64), np.asarray(belief.demand, np.float64), u_move,
-                                self.params.demand_levels, c.x_min, c.x_max, c.delta, c.phi)
+        x, x_low, x_high = _drawn_act(self.rng.seed_key, np.asarray(obs.robot_ids, np.int64), int(obs.step), state.x,
+                                      state.x_low, state.x_high, np.asarray(free, np.bool_),
+                                      np.asarray(obs.inbox.packet >= 0, np.bool_), state.x_heard,
+                                      np.asarray(state.task_heard, np.int64), np.asarray(belief.demand, np.float64),
+                                      self.params.demand_levels, c.x_min, c.x_max, c.delta, c.phi)
         return PsiState(x, x_low, x_high, state.memory)
 
     def data(self, state: PsiState) -> np.ndarray:
@@ -273,3 +278,19 @@ def _act(x: np.ndarray, x_low: np.ndarray, x_high: np.ndarray, free: np.ndarray,
         x_low[b] = max(x_low[b] - phi, x_min)
         x_high[b] = min(x_high[b] + phi, x_max)
     return x, x_low, x_high
+
+
+_STREAM_MOVE = int(Stream.PSI_MOVE)
+
+
+@nb.njit(cache=True)
+def _drawn_act(seed_key: np.uint64, robots: np.ndarray, step: int, x: np.ndarray, x_low: np.ndarray,
+               x_high: np.ndarray, free: np.ndarray, has_packet: np.ndarray, x_heard: np.ndarray,
+               task_heard: np.ndarray, demand: np.ndarray, levels: int, x_min: float, x_max: float, delta: float,
+               phi: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_act` with its move coins drawn here (``uniform_at`` is ``CounterRandom.uniform``)."""
+    u_move = np.empty(robots.shape[0])
+    for b in range(robots.shape[0]):
+        u_move[b] = uniform_at(seed_key, _STREAM_MOVE, robots[b], step, 0, 0)
+    return _act(x, x_low, x_high, free, has_packet, x_heard, task_heard, demand, u_move, levels, x_min, x_max, delta,
+                phi)

@@ -134,3 +134,23 @@ def test_the_threshold_round_draws_as_the_run_generator_does() -> None:
                              generator.uniform(Stream.THRESHOLD_QUIT, robots, step)[:, 0], *rest)
         for g, w in zip(got, want):
             np.testing.assert_array_equal(g, w)
+
+
+def test_the_psi_round_draws_its_move_coins_as_the_run_generator_does() -> None:
+    from aita_allocators.algorithms.psi import _drawn_act
+    from aita_allocators.core.random import CounterRandom, Stream
+
+    generator, rng, c = CounterRandom(9), np.random.default_rng(13), PRESET
+    for step in range(100):
+        b = int(rng.integers(1, 25))
+        robots = rng.choice(500, b, replace=False).astype(np.int64)
+        x = rng.uniform(c.x_min, c.x_max, b)
+        # Equal gaps on both sides: the move is the coin's.
+        x_low, x_high = np.maximum(x - 10.0, c.x_min), np.minimum(x + 10.0, c.x_max)
+        free, has_packet = rng.random(b) < 0.8, np.zeros(b, bool)
+        rest = (np.zeros(0), np.zeros(0, np.int64), rng.uniform(0, 60, (b, 3)), 20, c.x_min, c.x_max, c.delta, c.phi)
+        got = _drawn_act(generator.seed_key, robots, step, x, x_low, x_high, free, has_packet, *rest)
+        want = _act(x, x_low, x_high, free, has_packet, rest[0], rest[1], rest[2],
+                    generator.uniform(Stream.PSI_MOVE, robots, step)[:, 0], *rest[3:])
+        for g, w in zip(got, want):
+            np.testing.assert_array_equal(g, w)
