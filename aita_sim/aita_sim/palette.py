@@ -4,6 +4,7 @@ blue, idle black), resource stages, nest areas and allocators."""
 from __future__ import annotations
 
 import zlib
+from functools import cache
 
 from aita_allocators.core.vocabulary import N_TASKS, NO_TASK
 
@@ -31,6 +32,7 @@ def allocator_colour(allocator: str) -> str:
     return ALLOCATOR_COLOURS.get(allocator, _SPARE[zlib.crc32(allocator.encode()) % len(_SPARE)])
 
 
+@cache
 def rgb(colour: str) -> tuple[float, float, float]:
     """A ``#rrggbb`` colour as three floats in [0, 1] (ROS markers)."""
     value = colour.lstrip("#")
