@@ -175,7 +175,7 @@ def aita_step(current: AitaState, deficit: np.ndarray, robots: np.ndarray, step:
     active_arr = np.ones(batch, np.bool_) if active is None else np.asarray(active, np.bool_)
     if feedback.kind in _FUSED_FEEDBACK:
         # Draws, feedback and round in one compiled call (a batch of one, as each ROS robot
-        # node runs it, spent ~14 us in a dozen array calls around the round; now ~3).
+        # node runs it, spent ~14 us in a dozen array calls around the round; now ~6).
         state, task, rho = _step(current.state, current.task, current.potential, np.asarray(deficit, np.float64),
                                  robots, int(step), rng.seed_key, _FUSED_FEEDBACK[feedback.kind],
                                  feedback.lack_at_zero, float(feedback.gamma), params.potential_max,

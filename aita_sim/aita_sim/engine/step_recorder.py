@@ -30,9 +30,9 @@ class StepRecorder:
     their decimation, into a rosbag2 MCAP folder.
 
     Each step's values are kept (copies) and serialised and written ``record.batch_steps``
-    steps at a time, in the order they came: the serialisers' Python runs warm in a tight loop
-    instead of between the simulation's kernels, ~2-3x faster a message. The bag's bytes are
-    the same as writing each message at once."""
+    steps at a time, in the order they came: the serialisers' Python stays warm in a tight loop
+    instead of being evicted by the simulation's kernels between two steps (measured: a
+    recorded step about 8 % faster). The bag holds the same messages as writing each at once."""
 
     def __init__(self, path: Path, exp: Experiment) -> None:
         self.exp = exp

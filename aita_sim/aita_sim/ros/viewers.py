@@ -33,7 +33,7 @@ def _colour(colour: str, alpha: float = 1.0) -> ColorRGBA:
 class Scene:
     """The robots' poses and markers and the arena's markers, built once and updated in place
     from then on. The robots are one SPHERE_LIST marker, a flat disc per robot in the arena,
-    coloured by its task: a marker per robot cost ~40 us each to serialise, and made the
+    coloured by its task: a marker per robot cost rclpy ~27 us each to convert, and made the
     markers the costliest message of a snapshot. What :meth:`poses_and_markers` returns is
     valid until its next call: publish or serialise it first."""
 
