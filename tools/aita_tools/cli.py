@@ -233,6 +233,8 @@ def build_parser() -> argparse.ArgumentParser:
     topic.add_argument("-t", "--show-types", action="store_true", help="list: show types")
     topic.add_argument("--count", type=int, default=1, help="echo: messages to print")
     topic.add_argument("--duration", type=float, default=5.0, help="echo/hz: seconds to listen at most")
+    topic.add_argument("--wait", type=float, default=10.0,
+                       help="info/echo/hz: seconds to wait for the topic to appear on the graph")
     inspect.add_domain_argument(topic)
     node = add("node", "Inspect live nodes (like 'ros2 node').", _lazy("node_list"))
     node.add_argument("action", choices=["list"])

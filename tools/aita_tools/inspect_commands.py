@@ -100,11 +100,17 @@ def node_list(args: argparse.Namespace) -> int:
     return 0
 
 
-def _topic_type(g: _Graph, name: str) -> str:
-    for topic, types in g.node.get_topic_names_and_types():
-        if topic == name:
-            return types[0]
-    raise UserError(f"topic {name} is not on the graph")
+def _topic_type(g: _Graph, name: str, wait_s: float) -> str:
+    """The topic's type, once discovery shows it (a publisher can take a moment to be
+    discovered)."""
+    end = time.monotonic() + wait_s
+    while True:
+        for topic, types in g.node.get_topic_names_and_types():
+            if topic == name:
+                return types[0]
+        if time.monotonic() >= end:
+            raise UserError(f"topic {name} is not on the graph (waited {wait_s:g} s)")
+        g.rclpy.spin_once(g.node, timeout_sec=0.1)
 
 
 def topic(args: argparse.Namespace) -> int:
@@ -116,7 +122,7 @@ def topic(args: argparse.Namespace) -> int:
             for name, types in sorted(g.node.get_topic_names_and_types()):
                 print(f"{name} [{', '.join(types)}]" if args.show_types else name)
             return 0
-        type_name = _topic_type(g, args.name)
+        type_name = _topic_type(g, args.name, args.wait)
         if args.action == "info":
             print(f"Type: {type_name}")
             print(f"Publisher count: {g.node.count_publishers(args.name)}")
@@ -139,12 +145,18 @@ def topic(args: argparse.Namespace) -> int:
 
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
         g.node.create_subscription(cls, args.name, on_message, qos)
+        # The window opens with the first message: the publisher must discover this reader
+        # first (and /clock is sent only while somebody listens).
+        first_by = time.monotonic() + args.wait
+        while not received and time.monotonic() < first_by:
+            g.rclpy.spin_once(g.node, timeout_sec=0.1)
         end = time.monotonic() + args.duration
-        while time.monotonic() < end and (args.action != "echo" or len(received) < args.count):
+        while received and time.monotonic() < end and (args.action != "echo" or len(received) < args.count):
             g.rclpy.spin_once(g.node, timeout_sec=0.1)
         if args.action == "hz":
             if len(received) < 2:
-                print(f"no messages on {args.name} in {args.duration} s")
+                print(f"no messages on {args.name} in {args.wait:g} s" if not received else
+                      f"one message on {args.name} in {args.duration:g} s")
                 return 1
             span = received[-1] - received[0]
             print(f"average rate: {(len(received) - 1) / span:.3f} Hz over {len(received)} messages")
