@@ -105,3 +105,13 @@ def test_a_closed_pipe_ends_the_command_quietly(tmp_path, args: list[str]) -> No
     assert result.returncode in (0, 141)
     again = command.replace(str(tmp_path / "out"), str(tmp_path / "again"))
     assert subprocess.run(["bash", "-c", again], capture_output=True, timeout=120).returncode == 0
+
+
+def test_a_topic_nobody_publishes_is_one_line_after_the_wait() -> None:
+    from aita_allocators.ros.dds import contain
+
+    held = contain({})  # a domain of its own, loopback only (held until the test ends)
+    result = _aita("topic", "echo", "/nobody/here", "--domain", str(held.domain_id), "--wait", "1")
+    assert "/nobody/here is not on the graph (waited 1 s)" in _one_line_error(result)
+    assert held.claim is not None
+    held.claim.close()
