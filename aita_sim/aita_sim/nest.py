@@ -46,25 +46,20 @@ def exchange(information_centre: ReportHandler, medium: Medium, reports: Reports
     reached = medium.leg(reports.step, ids, Stream.REPORT_LOSS)
     answered = np.zeros(rows, bool)
     hit = np.flatnonzero(reached)
-    if hit.size == rows and rows:
-        # Every report arrived (the common case): the batch and the replies as they are.
-        replies = information_centre.handle(reports)
-        answered[medium.leg(reports.step, ids, Stream.REPLY_LOSS)] = True
-        task, state, potential, demand = replies.task, replies.state, replies.potential, replies.demand
-    else:
-        task, state = np.zeros(rows, np.int8), np.zeros(rows, np.int8)
-        potential = np.zeros((rows, N_TASKS), np.int16)
-        demand = np.zeros((rows, N_TASKS))
-        if hit.size:
-            replies = information_centre.handle(Reports(
-                step=reports.step, robot_ids=ids[hit], task=reports.task[hit], state=reports.state[hit],
-                potential=reports.potential[hit], work=reports.work[hit], carrying=reports.carrying[hit]))
-            back = medium.leg(reports.step, ids[hit], Stream.REPLY_LOSS)
-            answered[hit[back]] = True
-            task[hit] = replies.task
-            state[hit] = replies.state
-            potential[hit] = replies.potential
-            demand[hit] = replies.demand
+    everyone = hit.size == rows  # the common case: the batch and the replies pass as they are
+    task, state = np.zeros(rows, np.int8), np.zeros(rows, np.int8)
+    potential = np.zeros((rows, N_TASKS), np.int16)
+    demand = np.zeros((rows, N_TASKS))
+    if hit.size:
+        replies = information_centre.handle(reports if everyone else Reports(
+            step=reports.step, robot_ids=ids[hit], task=reports.task[hit], state=reports.state[hit],
+            potential=reports.potential[hit], work=reports.work[hit], carrying=reports.carrying[hit]))
+        answered[hit[medium.leg(reports.step, ids[hit], Stream.REPLY_LOSS)]] = True
+        if everyone:
+            task, state, potential, demand = replies.task, replies.state, replies.potential, replies.demand
+        else:
+            task[hit], state[hit], potential[hit], demand[hit] = (replies.task, replies.state, replies.potential,
+                                                                  replies.demand)
     sent = rows + hit.size
     delivered = hit.size + int(answered.sum())
     return Exchange(reached=reached, answered=answered, task=task, state=state, potential=potential, demand=demand,

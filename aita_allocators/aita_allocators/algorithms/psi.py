@@ -26,7 +26,7 @@ import numpy as np
 from aita_allocators.core.gossip import Belief, GossipAllocator, task_labels
 from aita_allocators.core.gossip_table import GossipTable
 from aita_allocators.core.interface import Observation
-from aita_allocators.core.random import Stream, uniform_at
+from aita_allocators.core.random import Stream, uniform_block
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import N_TASKS
 
@@ -288,9 +288,7 @@ def _drawn_act(seed_key: np.uint64, robots: np.ndarray, step: int, x: np.ndarray
                x_high: np.ndarray, free: np.ndarray, has_packet: np.ndarray, x_heard: np.ndarray,
                task_heard: np.ndarray, demand: np.ndarray, levels: int, x_min: float, x_max: float, delta: float,
                phi: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`_act` with its move coins drawn here (``uniform_at`` is ``CounterRandom.uniform``)."""
-    u_move = np.empty(robots.shape[0])
-    for b in range(robots.shape[0]):
-        u_move[b] = uniform_at(seed_key, _STREAM_MOVE, robots[b], step, 0, 0)
+    """:func:`_act` with its move coins drawn here (``CounterRandom.uniform``'s)."""
+    u_move = uniform_block(seed_key, _STREAM_MOVE, robots, step, 1, 0)[:, 0]
     return _act(x, x_low, x_high, free, has_packet, x_heard, task_heard, demand, u_move, levels, x_min, x_max, delta,
                 phi)

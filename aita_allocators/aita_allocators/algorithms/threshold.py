@@ -17,7 +17,7 @@ import numpy as np
 from aita_allocators.core.gossip import Belief, GossipAllocator, task_labels
 from aita_allocators.core.gossip_table import GossipTable
 from aita_allocators.core.interface import Observation
-from aita_allocators.core.random import Stream, uniform_at
+from aita_allocators.core.random import Stream, uniform_block
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import N_TASKS, NO_TASK
 
@@ -84,17 +84,13 @@ _STREAM_TASK, _STREAM_ENGAGE, _STREAM_QUIT = (int(s) for s in (Stream.THRESHOLD_
 def _drawn_act(seed_key: np.uint64, robots: np.ndarray, step: int, task: np.ndarray, theta: np.ndarray,
                deficit: np.ndarray, free: np.ndarray, p_quit: float, reinforced: bool, learn: float, forget: float,
                theta_min: float, theta_max: float) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`_act` with its keyed draws made here, one number at a time (``uniform_at`` is
-    ``CounterRandom.uniform``; the considered task is ``CounterRandom.integers``' truncation):
-    three draw calls cost a robot node more than the round."""
-    batch = robots.shape[0]
-    considered = np.empty(batch, np.int64)
-    u_engage, u_quit = np.empty(batch), np.empty(batch)
-    for b in range(batch):
-        r = robots[b]
-        considered[b] = min(int(uniform_at(seed_key, _STREAM_TASK, r, step, 0, 0) * N_TASKS), N_TASKS - 1)
-        u_engage[b] = uniform_at(seed_key, _STREAM_ENGAGE, r, step, 0, 0)
-        u_quit[b] = uniform_at(seed_key, _STREAM_QUIT, r, step, 0, 0)
+    """:func:`_act` with its keyed draws made here (``CounterRandom``'s, the considered task
+    ``CounterRandom.integers``' truncation): three draw calls from Python cost a robot node
+    more than the round."""
+    u_task = uniform_block(seed_key, _STREAM_TASK, robots, step, 1, 0)[:, 0]
+    considered = np.minimum((u_task * N_TASKS).astype(np.int64), N_TASKS - 1)
+    u_engage = uniform_block(seed_key, _STREAM_ENGAGE, robots, step, 1, 0)[:, 0]
+    u_quit = uniform_block(seed_key, _STREAM_QUIT, robots, step, 1, 0)[:, 0]
     return _act(task, theta, deficit, free, considered, u_engage, u_quit, p_quit, reinforced, learn, forget,
                 theta_min, theta_max)
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from aita_allocators.core.feedback import FeedbackParams
 from aita_allocators.core.feedback import lack as feedback_lack
-from aita_allocators.core.random import CounterRandom, Stream, uniform_at
+from aita_allocators.core.random import CounterRandom, Stream, uniform_block
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import NO_TASK, State
 
@@ -201,19 +201,12 @@ def _step(state: np.ndarray, task: np.ndarray, rho: np.ndarray, deficit: np.ndar
           seed_key: np.uint64, feedback: int, lack_at_zero: bool, gamma: float, top: int, rule: int, ceiling: int,
           p_join: float, p_reserve: float, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """:func:`aita_step` for exact or threshold feedback: the same keyed draws
-    (``uniform_at`` is ``CounterRandom.uniform`` one number at a time), then :func:`_round`."""
-    batch, tasks = deficit.shape
-    lack = np.empty((batch, tasks), np.bool_)
-    u_join, u_choice, u_reserve = np.empty(batch), np.empty(batch), np.empty(batch)
-    for b in range(batch):
-        robot = robots[b]
-        for t in range(tasks):
-            q = deficit[b, t]
-            if feedback == 1 and abs(q) <= gamma:
-                lack[b, t] = uniform_at(seed_key, _STREAM_FEEDBACK, robot, step, t, 0) < 0.5
-            else:
-                lack[b, t] = q >= 0 if lack_at_zero else q > 0
-        u_join[b] = uniform_at(seed_key, _STREAM_AITA, robot, step, 0, 0)
-        u_choice[b] = uniform_at(seed_key, _STREAM_AITA, robot, step, 1, 0)
-        u_reserve[b] = uniform_at(seed_key, _STREAM_AITA, robot, step, 2, 0)
-    return _round(state, task, rho, lack, u_join, u_choice, u_reserve, top, rule, ceiling, p_join, p_reserve, active)
+    (``CounterRandom.uniform``'s), then :func:`_round`."""
+    lack = deficit >= 0 if lack_at_zero else deficit > 0
+    if feedback == 1:
+        noisy = np.abs(deficit) <= gamma
+        lack = np.where(noisy, uniform_block(seed_key, _STREAM_FEEDBACK, robots, step, deficit.shape[1], 0) < 0.5,
+                        lack)
+    coins = uniform_block(seed_key, _STREAM_AITA, robots, step, 3, 0)
+    return _round(state, task, rho, lack, coins[:, 0].copy(), coins[:, 1].copy(), coins[:, 2].copy(), top, rule,
+                  ceiling, p_join, p_reserve, active)

@@ -82,7 +82,7 @@ class CounterRandom:
         robots_arr = np.asarray(robots)
         if robots_arr.ndim == 1 and np.ndim(other) == 0:
             # The common case, compiled: the same words as bits(), without its dozen array passes.
-            return _uniform_block(self._seed_key, int(stream), robots_arr.astype(np.int64), int(step), int(count),
+            return uniform_block(self._seed_key, int(stream), robots_arr.astype(np.int64), int(step), int(count),
                                   int(other))
         words = self.bits(stream, robots, step, count, other)
         return (words >> np.uint64(11)).astype(np.float64) * (1.0 / 9007199254740992.0)
@@ -122,9 +122,10 @@ def uniform_at(seed_key: np.uint64, stream: int, robot: int, step: int, index: i
 
 
 @_nb.njit(cache=True)
-def _uniform_block(seed_key: np.uint64, stream: int, robots: np.ndarray, step: int, count: int,
-                   other: int) -> np.ndarray:
-    """``CounterRandom.uniform`` for a 1-D batch of robots and one ``other``."""
+def uniform_block(seed_key: np.uint64, stream: int, robots: np.ndarray, step: int, count: int,
+                  other: int) -> np.ndarray:
+    """``CounterRandom.uniform`` for a 1-D batch of robots and one ``other`` (callable from
+    compiled rounds that draw their own coins)."""
     out = np.empty((robots.shape[0], count))
     for b in range(robots.shape[0]):
         for i in range(count):
