@@ -144,7 +144,7 @@ class RecorderNode(Node):
 
         return write
 
-    def _write(self, topic: str, step: int, data: bytes, once: bool) -> bool:
+    def _write(self, topic: str, step: int, data: bytes | memoryview, once: bool) -> bool:
         """Write one message (``once``: unless this step's is in already); whether it was."""
         if once:
             recent = self.seen.setdefault(topic, collections.deque(maxlen=self.duplicate_window))
@@ -194,8 +194,8 @@ class RecorderNode(Node):
             return
         if not rows.live.all():
             rows = status_rows.take(rows, np.flatnonzero(rows.live))  # a robot out of the arena broadcasts nothing
-        for robot, data in self.cdr.statuses(rows, step):
-            self._write(graph.status_topic(robot), step, data, True)
+        for robot, status in self.cdr.statuses(rows, step):
+            self._write(graph.status_topic(robot), step, status, True)
 
     def _on_finished(self, msg: Any) -> None:
         self.final_step = int(msg.step)

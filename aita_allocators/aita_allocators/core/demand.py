@@ -38,6 +38,12 @@ def growth(params: DemandParams, step: int) -> float:
 
 def demand_from_work(params: DemandParams, step: int, total_work: np.ndarray) -> np.ndarray:
     """Demand per task given the colony's cumulative work per task (``[..., 3]``)."""
+    if np.ndim(total_work) == 1:
+        # One set of totals (the world's, every step): the same float operations on Python
+        # floats, ~1 us instead of ~15 for nine operations on three-element arrays.
+        w0, w1, w2 = np.asarray(total_work, dtype=np.float64).tolist()
+        i0, i1, i2 = params.initial
+        return np.array([i0 + growth(params, step) - w0, i1 + w0 - w1, i2 + w1 - w2])
     work = np.asarray(total_work, dtype=np.float64)
     demand = np.empty(work.shape[:-1] + (N_TASKS,), dtype=np.float64)
     demand[..., 0] = params.initial[0] + growth(params, step) - work[..., 0]

@@ -70,7 +70,8 @@ class Simulation:
         k = s.step
         live = world.live
         if recorder is not None:
-            recorder.world(world, self.true_demand())
+            tally = world.tally()
+            recorder.world(world, self.schedule.true_demand(k, tally.total_work), tally)
         obs = Observation(step=k, robot_ids=self.ids, carrying=s.carrying >= 0, in_dump=world.areas() == DUMP,
                           work_done=s.work.copy(), inbox=self.inbox, reply=self.reply, active=live)
         self.state, decision = self.allocator.step(self.state, obs)
@@ -140,7 +141,7 @@ def run(exp: Experiment, bag: Path | None, progress: bool = True, on_step: StepH
                 bar.update(sim.world.state.step, sim.world.processed())
         bar.update(sim.world.state.step, sim.world.processed())
         if recorder is not None:
-            recorder.world(sim.world, sim.true_demand(), force_snapshot=True)
+            recorder.world(sim.world, sim.true_demand(), sim.world.tally(), force_snapshot=True)
     finally:
         if recorder_cm is not None:
             recorder_cm.__exit__(None, None, None)

@@ -3,8 +3,6 @@ snapshots serialised by :mod:`aita_sim.recording.cdr`, the viewers' topics throu
 message classes."""
 from __future__ import annotations
 
-from collections.abc import Callable
-from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +20,10 @@ from aita_sim.recording.bag import BagWriter
 from aita_sim.recording.cdr import Serializer
 from aita_sim.ros import viewers
 from aita_sim.world.arena import Arena
-from aita_sim.world.model import World
+from aita_sim.world.model import Tally, World
+
+# What a step leaves to write, in the order it came: (kind, values).
+_STEP, _SNAPSHOT, _STATUSES, _NEST, _RADIO = range(5)
 
 
 class StepRecorder:
@@ -30,9 +31,10 @@ class StepRecorder:
     their decimation, into a rosbag2 MCAP folder.
 
     Each step's values are kept (copies) and serialised and written ``record.batch_steps``
-    steps at a time, in the order they came: the serialisers' Python stays warm in a tight loop
-    instead of being evicted by the simulation's kernels between two steps (measured: a
-    recorded step about 8 % faster). The bag holds the same messages as writing each at once."""
+    steps at a time, in the order they came: each message type's serializer runs over the
+    whole batch at once (one reused message, shared buffers) and the batch's records go to the
+    bag in one write, instead of per message three calls between the simulation's kernels. The
+    bag holds the same messages as writing each at once (a test compares)."""
 
     def __init__(self, path: Path, exp: Experiment) -> None:
         self.exp = exp
@@ -41,7 +43,7 @@ class StepRecorder:
         self.bag = BagWriter(path, topics.recorded_topics(exp.run.robots, self.uses_nest))
         self.scene = viewers.Scene(exp.world.robot.radius, Arena.from_params(exp.world.arena))
         self.cdr = Serializer()
-        self._pending: list[Callable[[], None]] = []
+        self._pending: list[tuple[int, tuple[Any, ...]]] = []
         self._steps_pending = 0
 
     def __enter__(self) -> StepRecorder:
@@ -57,39 +59,52 @@ class StepRecorder:
     def flush(self) -> None:
         """Serialise and write everything kept so far."""
         pending, self._pending, self._steps_pending = self._pending, [], 0
-        for write in pending:
-            write()
+        if not pending:
+            return
+        dt, cdr = self.dt, self.cdr
+        of_kind: dict[int, list[Any]] = {kind: [] for kind in range(5)}
+        for kind, values in pending:
+            of_kind[kind].append(values)
+        clocks = iter(cdr.clocks([values[0] for values in of_kind[_STEP]], dt))
+        demand_supply = iter(cdr.demand_supplies(of_kind[_STEP], dt))
+        nest = iter(cdr.demand_supplies(of_kind[_NEST], dt))
+        radio = iter(cdr.radio_stats_of(of_kind[_RADIO]))
+        records: list[tuple[str, int, bytes | memoryview]] = []
+        for kind, values in pending:
+            stamp = messages.stamp_ns(values[0], dt)
+            if kind == _STEP:
+                records.append((topics.CLOCK, stamp, next(clocks)))
+                records.append((topics.DEMAND_SUPPLY, stamp, next(demand_supply)))
+            elif kind == _RADIO:
+                records.append((topics.RADIO_STATS, stamp, next(radio)))
+            elif kind == _STATUSES:
+                records.extend((topics.status_topic(robot), stamp, data)
+                               for robot, data in cdr.statuses(values[1], values[0]))
+            elif kind == _NEST:
+                records.append((topics.NEST_VIEW, stamp, next(nest)))
+            else:
+                _, snapshot, data = values
+                records.append((topics.SNAPSHOT, stamp, data))
+                # As the ROS recorder does: the viewers' poses and markers, built from the snapshot.
+                records.extend((topic, stamp, serialize_message(msg)) for topic, msg in zip(
+                    (topics.POSES, topics.MARKERS, topics.RESOURCES), viewers.from_snapshot(snapshot, dt, self.scene)))
+        self.bag.write_many(records)
 
-    def world(self, world: World, demand: np.ndarray, force_snapshot: bool = False) -> None:
-        """The world's side of a step: clock, true demand and supply, maybe a snapshot."""
+    def world(self, world: World, demand: np.ndarray, tally: Tally, force_snapshot: bool = False) -> None:
+        """The world's side of a step (``tally`` is the world's now): clock, true demand and
+        supply, maybe a snapshot."""
         if self._steps_pending >= self.exp.record.batch_steps:
             self.flush()
         self._steps_pending += 1
         step = world.state.step
-        # ``demand`` and the supply are new arrays each step: kept as they are.
-        self._pending.append(partial(self._per_step, step, demand, world.supply(), world.processed()))
+        # ``demand`` and the tally's supply are new arrays each step: kept as they are.
+        self._pending.append((_STEP, (step, demand, tally.supply, tally.processed)))
         if force_snapshot or step % self.exp.record.snapshot_every == 0:
-            self._pending.append(partial(self._snapshot, *self.cdr.snapshot(world.state, self.dt)))
-
-    def _per_step(self, step: int, demand: np.ndarray, supply: np.ndarray, processed: int) -> None:
-        stamp = messages.stamp_ns(step, self.dt)
-        self.bag.write(topics.CLOCK, stamp, self.cdr.clock(step, self.dt))
-        self.bag.write(topics.DEMAND_SUPPLY, stamp, self.cdr.demand_supply(step, self.dt, demand, supply, processed))
-
-    def _snapshot(self, snapshot: Any, data: bytes) -> None:
-        stamp = messages.stamp_ns(int(snapshot.step), self.dt)
-        self.bag.write(topics.SNAPSHOT, stamp, data)
-        # As the ROS recorder does: the viewers' poses and markers, built from the snapshot.
-        for topic, msg in zip((topics.POSES, topics.MARKERS, topics.RESOURCES),
-                              viewers.from_snapshot(snapshot, self.dt, self.scene)):
-            self.bag.write(topic, stamp, serialize_message(msg))
+            self._pending.append((_SNAPSHOT, (step, *self.cdr.snapshot(world.state, self.dt))))
 
     def radio(self, step: int, counts: RadioCounts) -> None:
         """The radio's counts of a step."""
-        self._pending.append(partial(self._radio, step, counts))
-
-    def _radio(self, step: int, counts: RadioCounts) -> None:
-        self.bag.write(topics.RADIO_STATS, messages.stamp_ns(step, self.dt), self.cdr.radio_stats(step, counts))
+        self._pending.append((_RADIO, (step, counts)))
 
     def statuses(self, step: int, world: World, packets: Packets, decision: Decision, talking: np.ndarray) -> None:
         """Every talking robot's broadcast, at the status decimation."""
@@ -102,18 +117,9 @@ class StepRecorder:
                                  packets.rows_at(robots) if len(packets) else packets,
                                  np.stack([s.pos[robots, 0], s.pos[robots, 1], s.heading[robots]], axis=1),
                                  s.carrying[robots] >= 0, s.work[robots])
-        self._pending.append(partial(self._statuses, step, rows))
-
-    def _statuses(self, step: int, rows: status_rows.StatusTable) -> None:
-        stamp = messages.stamp_ns(step, self.dt)
-        for robot, data in self.cdr.statuses(rows, step):
-            self.bag.write(topics.status_topic(robot), stamp, data)
+        self._pending.append((_STATUSES, (step, rows)))
 
     def nest(self, step: int, demand: np.ndarray, supply: np.ndarray) -> None:
         """The nest's view (CAITA), at the status decimation."""
         if step % self.exp.record.status_every == 0:
-            self._pending.append(partial(self._nest, step, np.array(demand, np.float64), np.array(supply)))
-
-    def _nest(self, step: int, demand: np.ndarray, supply: np.ndarray) -> None:
-        self.bag.write(topics.NEST_VIEW, messages.stamp_ns(step, self.dt),
-                       self.cdr.demand_supply(step, self.dt, demand, supply, 0))
+            self._pending.append((_NEST, (step, np.array(demand, np.float64), np.array(supply), 0)))

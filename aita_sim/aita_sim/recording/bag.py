@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import struct
 from collections import defaultdict
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from io import BytesIO
 from pathlib import Path
 
@@ -64,23 +64,39 @@ class _McapStorage(McapWriter):
     messages). The bytes are rosbags' own (a test compares whole files)."""
 
     def write(self, connection: Connection, timestamp: int, data: bytes | memoryview) -> None:
-        cid = connection.id
-        if timestamp < self.message_start_time:
-            self.message_start_time = timestamp
-        if timestamp > self.message_end_time:
-            self.message_end_time = timestamp
-        self.channel_stats[cid] += 1
+        self.write_many(((connection, timestamp, data),))
+
+    def write_many(self, records: Iterable[tuple[Connection, int, bytes | memoryview]]) -> None:
+        """Append messages in order: their records joined and written at once, a chunk closed
+        where writing them one by one would close it."""
         chunk = self.chunk
-        if timestamp < chunk.message_start_time:
-            chunk.message_start_time = timestamp
-        if timestamp > chunk.message_end_time:
-            chunk.message_end_time = timestamp
-        bio = chunk.bio
-        chunk.msgs[cid].append((timestamp, bio.tell()))
-        bio.write(_MESSAGE_RECORD.pack(0x05, _MESSAGE_FIELDS + len(data), cid, 0, timestamp, timestamp))
-        bio.write(data)
-        if bio.tell() > _CHUNK_BYTES:
-            self.close_chunk()
+        bio, index, stats = chunk.bio, chunk.msgs, self.channel_stats
+        offset = bio.tell()
+        pieces: list[bytes | memoryview] = []
+        for connection, timestamp, data in records:
+            cid = connection.id
+            if timestamp < self.message_start_time:
+                self.message_start_time = timestamp
+            if timestamp > self.message_end_time:
+                self.message_end_time = timestamp
+            stats[cid] += 1
+            if timestamp < chunk.message_start_time:
+                chunk.message_start_time = timestamp
+            if timestamp > chunk.message_end_time:
+                chunk.message_end_time = timestamp
+            index[cid].append((timestamp, offset))
+            pieces.append(_MESSAGE_RECORD.pack(0x05, _MESSAGE_FIELDS + len(data), cid, 0, timestamp, timestamp))
+            pieces.append(data)
+            offset += _MESSAGE_RECORD.size + len(data)
+            if offset > _CHUNK_BYTES:
+                bio.write(b"".join(pieces))
+                pieces = []
+                self.close_chunk()
+                chunk = self.chunk
+                bio, index = chunk.bio, chunk.msgs
+                offset = bio.tell()
+        if pieces:
+            bio.write(b"".join(pieces))
 
     def close_chunk(self) -> None:
         """rosbags' chunk record, its message indexes packed in one call each (rosbags writes
@@ -120,13 +136,19 @@ class _Writer(Writer):
     STORAGE_PLUGINS = {**Writer.STORAGE_PLUGINS, StoragePlugin.MCAP: _McapStorage}
 
     def write(self, connection: Connection, timestamp: int, data: bytes | memoryview) -> None:
-        assert self.storage is not None
-        self.storage.write(connection, timestamp, data)
-        self.counts[connection.id] += 1
-        if timestamp < self.min_timestamp:
-            self.min_timestamp = timestamp
-        if timestamp > self.max_timestamp:
-            self.max_timestamp = timestamp
+        self.write_many([(connection, timestamp, data)])
+
+    def write_many(self, records: Sequence[tuple[Connection, int, bytes | memoryview]]) -> None:
+        """Append messages in order (as many :meth:`write` calls would)."""
+        assert isinstance(self.storage, _McapStorage)
+        self.storage.write_many(records)
+        counts = self.counts
+        for connection, timestamp, _ in records:
+            counts[connection.id] += 1
+            if timestamp < self.min_timestamp:
+                self.min_timestamp = timestamp
+            if timestamp > self.max_timestamp:
+                self.max_timestamp = timestamp
 
 
 class BagWriter:
@@ -135,7 +157,7 @@ class BagWriter:
     def __init__(self, path: Path, topics: Mapping[str, str]) -> None:
         self.path = Path(path)
         self._store = typestore()
-        self._writer: Writer = _Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
+        self._writer = _Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
         self._topics = dict(topics)
         self._connections: dict[str, Connection] = {}
         self.count = 0
@@ -148,10 +170,16 @@ class BagWriter:
                                                                    offered_qos_profiles=[offered_qos(topic)])
         return self
 
-    def write(self, topic: str, stamp_ns: int, data: bytes) -> None:
+    def write(self, topic: str, stamp_ns: int, data: bytes | memoryview) -> None:
         """Append one serialised message."""
         self._writer.write(self._connections[topic], stamp_ns, data)
         self.count += 1
+
+    def write_many(self, records: Sequence[tuple[str, int, bytes | memoryview]]) -> None:
+        """Append serialised messages, each (topic, stamp in ns, bytes), in order."""
+        connections = self._connections
+        self._writer.write_many([(connections[topic], stamp, data) for topic, stamp, data in records])
+        self.count += len(records)
 
     def __exit__(self, *exc: object) -> None:
         self._writer.close()

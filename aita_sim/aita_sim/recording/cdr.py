@@ -11,6 +11,7 @@ the ROS recorder writes them. The live node set still publishes rclpy messages
 """
 from __future__ import annotations
 
+from collections.abc import Iterable, Iterator, Sequence
 from functools import lru_cache
 from typing import Any
 
@@ -30,12 +31,22 @@ def _store() -> Any:
     return typestore()
 
 
+# CDR's encapsulation header, little endian (rosbags writes [0, 1] and two zero option bytes).
+_HEADER = b"\x00\x01\x00\x00"
+_BUFFER_BYTES = 1 << 16
+
+
 class Serializer:
-    """CDR bytes of the recorded message types (one typestore and its generated code, made once)."""
+    """CDR bytes of the recorded message types (one typestore and its generated code, made once).
+
+    The batched methods run rosbags' generated serializer of each message type on one reused
+    message object per type, into shared buffers: the bytes :meth:`rosbags.typesys.store.Typestore.
+    serialize_cdr` makes (a test compares), without a new dataclass, a buffer, a size pass and
+    a copy per message, which cost as much again as the serializer itself."""
 
     def __init__(self) -> None:
         store = _store()
-        self._serialize = store.serialize_cdr
+        self._store = store
         types = store.types
         self._time = types["builtin_interfaces/msg/Time"]
         self._clock = types["rosgraph_msgs/msg/Clock"]
@@ -45,31 +56,82 @@ class Serializer:
         self._pose = types["geometry_msgs/msg/Pose2D"]
         self._snapshot = types["aita_msgs/msg/WorldSnapshot"]
 
-    def _stamp(self, step: int, dt: float) -> Any:
-        sec, nanosec = divmod(stamp_ns(step, dt), 1_000_000_000)
-        return self._time(sec=sec, nanosec=nanosec)
+    def _each(self, typename: str, messages: Iterable[Any]) -> list[memoryview]:
+        """Every message (a reused object may come again, changed) as its CDR bytes, read-only
+        views of buffers shared by many messages."""
+        store = self._store
+        msgdef = store.get_msgdef(typename)
+        getsize, serialize = msgdef.getsize_cdr, msgdef.serialize_cdr_le
+        out = []
+        buffer, pos = memoryview(bytearray(0)), 0
+        for msg in messages:
+            size = 4 + getsize(0, msg, store)
+            if pos + size > len(buffer):
+                buffer, pos = memoryview(bytearray(max(_BUFFER_BYTES, size))), 0
+            buffer[pos:pos + 4] = _HEADER
+            # As rosbags does: the body is aligned from its own start, after the header.
+            end = serialize(buffer[pos + 4:pos + size], 0, msg, store)
+            if end + 4 != size:
+                raise AssertionError(f"{typename}: serialised {end + 4} bytes, sized {size}")
+            out.append(buffer[pos:pos + size].toreadonly())
+            pos += size
+        return out
+
+    def clocks(self, steps: Sequence[int], dt: float) -> list[memoryview]:
+        """/clock at each step."""
+        time = self._time(sec=0, nanosec=0)
+        msg = self._clock(clock=time)
+
+        def fill() -> Iterator[Any]:
+            for step in steps:
+                time.sec, time.nanosec = divmod(stamp_ns(step, dt), 1_000_000_000)
+                yield msg
+        return self._each("rosgraph_msgs/msg/Clock", fill())
+
+    def demand_supplies(self, rows: Sequence[tuple[int, np.ndarray, np.ndarray, int]], dt: float) -> list[memoryview]:
+        """True (or the nest's) demand and supply, each row (step, demand, supply, processed)."""
+        time = self._time(sec=0, nanosec=0)
+        msg = self._demand_supply(0, _NO_SEAL, time, None, None, 0)
+
+        def fill() -> Iterator[Any]:
+            for step, demand, supply, processed in rows:
+                msg.step = step
+                time.sec, time.nanosec = divmod(stamp_ns(step, dt), 1_000_000_000)
+                msg.demand, msg.supply = np.asarray(demand, np.float64), np.asarray(supply, np.uint16)
+                msg.processed = int(processed)
+                yield msg
+        return self._each("aita_msgs/msg/DemandSupply", fill())
+
+    def radio_stats_of(self, rows: Sequence[tuple[int, RadioCounts]]) -> list[memoryview]:
+        """The radio's counters, each row (step, counts)."""
+        msg = self._radio_stats(0, _NO_SEAL, 0, 0, 0, 0, 0)
+
+        def fill() -> Iterator[Any]:
+            for step, counts in rows:
+                msg.step = step
+                msg.sent, msg.lost, msg.out_of_range = counts.sent, counts.lost, counts.out_of_range
+                msg.dropped_capacity, msg.delivered = counts.dropped_capacity, counts.delivered
+                yield msg
+        return self._each("aita_msgs/msg/RadioStats", fill())
 
     def clock(self, step: int, dt: float) -> bytes:
         """/clock at a step."""
-        return bytes(self._serialize(self._clock(clock=self._stamp(step, dt)), "rosgraph_msgs/msg/Clock"))
+        return bytes(self.clocks([step], dt)[0])
 
     def demand_supply(self, step: int, dt: float, demand: np.ndarray, supply: np.ndarray, processed: int) -> bytes:
         """True (or the nest's) demand and supply at a step."""
-        msg = self._demand_supply(step, _NO_SEAL, self._stamp(step, dt), np.asarray(demand, np.float64),
-                                  np.asarray(supply, np.uint16), int(processed))
-        return bytes(self._serialize(msg, "aita_msgs/msg/DemandSupply"))
+        return bytes(self.demand_supplies([(step, demand, supply, processed)], dt)[0])
 
     def radio_stats(self, step: int, counts: RadioCounts) -> bytes:
         """The radio's counters of one step."""
-        msg = self._radio_stats(step, _NO_SEAL, counts.sent, counts.lost, counts.out_of_range,
-                                counts.dropped_capacity, counts.delivered)
-        return bytes(self._serialize(msg, "aita_msgs/msg/RadioStats"))
+        return bytes(self.radio_stats_of([(step, counts)])[0])
 
     def snapshot(self, world: WorldState, dt: float) -> tuple[Any, bytes]:
         """The world's WorldSnapshot now (as :func:`aita_sim.recording.messages.snapshot`
         builds it) and its bytes; the message serves the viewers' topics built from it."""
+        sec, nanosec = divmod(stamp_ns(world.step, dt), 1_000_000_000)
         msg = self._snapshot(
-            step=world.step, seal=_NO_SEAL, stamp=self._stamp(world.step, dt),
+            step=world.step, seal=_NO_SEAL, stamp=self._time(sec=sec, nanosec=nanosec),
             robot_x=world.pos[:, 0].astype(np.float32), robot_y=world.pos[:, 1].astype(np.float32),
             robot_theta=world.heading.astype(np.float32), robot_task=world.task.astype(np.int8),
             robot_state=world.state.astype(np.uint8), robot_carrying=world.carrying >= 0,
@@ -77,9 +139,9 @@ class Serializer:
             robot_activity_changes=world.activity_changes.astype(np.uint32),
             robot_task_changes=world.task_changes.astype(np.uint32), resource_x=world.res_pos[:, 0].astype(np.float32),
             resource_y=world.res_pos[:, 1].astype(np.float32), resource_stage=world.res_stage.astype(np.uint8))
-        return msg, bytes(self._serialize(msg, "aita_msgs/msg/WorldSnapshot"))
+        return msg, bytes(self._store.serialize_cdr(msg, "aita_msgs/msg/WorldSnapshot"))
 
-    def statuses(self, rows: StatusTable, step: int) -> list[tuple[int, bytes]]:
+    def statuses(self, rows: StatusTable, step: int) -> list[tuple[int, memoryview]]:
         """Every row as its robot's RobotStatus of ``step``: (robot, CDR bytes)."""
         offsets = rows.offsets.tolist()
         ids, live, task, state = (rows.robot_id.tolist(), rows.live.tolist(), rows.task.tolist(),
@@ -91,17 +153,20 @@ class Serializer:
         known_ids = rows.known_ids.astype(np.uint16)
         known_tasks = rows.known_tasks.astype(np.int8)
         known_states = rows.known_states.astype(np.uint8)
-        known_work = rows.known_work.astype(np.uint32)
+        known_work = rows.known_work.astype(np.uint32).reshape(-1)
         known_heard = rows.known_heard_step.astype(np.uint32)
-        out = []
-        for row in range(len(rows)):
-            lo, hi = offsets[row], offsets[row + 1]
-            x, y, theta = pose[row]
-            msg = self._status(step=step, robot_id=ids[row], live=live[row], task=task[row], state=state[row],
-                               go_home=go_home[row], pose=self._pose(x=x, y=y, theta=theta), carrying=carrying[row],
-                               work_done=work[row], demand_belief=belief[row], allocator_data=data[row],
-                               known_ids=known_ids[lo:hi], known_tasks=known_tasks[lo:hi],
-                               known_states=known_states[lo:hi], known_work=known_work[lo:hi].reshape(-1),
-                               known_heard_step=known_heard[lo:hi])
-            out.append((ids[row], bytes(self._serialize(msg, "aita_msgs/msg/RobotStatus"))))
-        return out
+        where = self._pose(x=0.0, y=0.0, theta=0.0)
+        msg = self._status(step, 0, False, 0, 0, False, where, False, None, None, None, None, None, None, None, None)
+
+        def fill() -> Iterator[Any]:
+            for row in range(len(ids)):
+                lo, hi = offsets[row], offsets[row + 1]
+                where.x, where.y, where.theta = pose[row]
+                msg.robot_id, msg.live, msg.task, msg.state = ids[row], live[row], task[row], state[row]
+                msg.go_home, msg.carrying = go_home[row], carrying[row]
+                msg.work_done, msg.demand_belief, msg.allocator_data = work[row], belief[row], data[row]
+                msg.known_ids, msg.known_tasks = known_ids[lo:hi], known_tasks[lo:hi]
+                msg.known_states = known_states[lo:hi]
+                msg.known_work, msg.known_heard_step = known_work[3 * lo:3 * hi], known_heard[lo:hi]
+                yield msg
+        return list(zip(ids, self._each("aita_msgs/msg/RobotStatus", fill())))

@@ -207,8 +207,9 @@ class WorldNode(Node):
         # its own): built only while someone listens.
         if self.clock_pub.get_subscription_count():
             self.clock_pub.publish(messages.clock(k, self.dt))
-        demand = self.schedule.true_demand(k, w.total_work())
-        self.demand_pub.publish(messages.demand_supply(k, self.dt, demand, w.supply(), w.processed()))
+        tally = w.tally()
+        demand = self.schedule.true_demand(k, tally.total_work)
+        self.demand_pub.publish(messages.demand_supply(k, self.dt, demand, tally.supply, tally.processed))
         if k % self.exp.record.snapshot_every == 0:
             self.snapshot_pub.publish(messages.snapshot(s, self.dt))
         if (k % self.viewer_every == 0 or k % self.exp.record.snapshot_every == 0) and (
@@ -288,8 +289,9 @@ class WorldNode(Node):
         k = s.step
         self.finished = True
         self.clock_pub.publish(messages.clock(k, self.dt))
-        demand = self.schedule.true_demand(k, w.total_work())
-        self.demand_pub.publish(messages.demand_supply(k, self.dt, demand, w.supply(), w.processed()))
+        tally = w.tally()
+        demand = self.schedule.true_demand(k, tally.total_work)
+        self.demand_pub.publish(messages.demand_supply(k, self.dt, demand, tally.supply, tally.processed))
         self.snapshot_pub.publish(messages.snapshot(s, self.dt))
         self.finished_pub.publish(messages.world_step(s, w.live, self.dt))
         wall = time.perf_counter() - self.wall_started

@@ -35,6 +35,26 @@ class StepParams(NamedTuple):
 
 
 @nb.njit(cache=True)
+def tally(active: np.ndarray, failed: np.ndarray, task: np.ndarray, state: np.ndarray, work: np.ndarray,
+          res_stage: np.ndarray, processed_stage: int) -> tuple[np.ndarray, int, np.ndarray]:
+    """What a step records of the world, in one pass: robots in the arena working on each task
+    (the true supply), resources fully processed, the swarm's cumulative work per task (as
+    numpy's bincount / count_nonzero / sum give them, ~20 us in all at 40 robots; this ~1)."""
+    supply = np.zeros(3, np.int64)
+    total = np.zeros(3, np.int64)
+    for i in range(task.shape[0]):
+        if active[i] and not failed[i] and state[i] >= FIRST_WORKING_STATE and 0 <= task[i] < 3:
+            supply[task[i]] += 1
+        for t in range(3):
+            total[t] += work[i, t]
+    processed = 0
+    for j in range(res_stage.shape[0]):
+        if res_stage[j] == processed_stage:
+            processed += 1
+    return supply, processed, total
+
+
+@nb.njit(cache=True)
 def decide(task: np.ndarray, state: np.ndarray, live: np.ndarray, s_task: np.ndarray, s_state: np.ndarray,
            carrying: np.ndarray, activity: np.ndarray, activity_changes: np.ndarray, label: np.ndarray,
            task_changes: np.ndarray, changed: np.ndarray) -> None:

@@ -11,11 +11,12 @@ adds one to the robot's work counter of its task, from which the demand follows
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from aita_allocators.core.random import CounterRandom, Stream
-from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, TASK_NAMES, is_working
+from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, TASK_NAMES
 from aita_sim.world import draws, kernel
 from aita_sim.world.arena import DUMP, FORAGE, Arena
 from aita_sim.world.geometry import Box, areas_of
@@ -24,6 +25,14 @@ from aita_sim.world.navigation import GoalParams
 from aita_sim.world.params import WorldParams
 from aita_sim.world.resources import DUMPED, IN_TRANSIT, PROCESSED, RAW  # noqa: F401 (the stages live here too)
 from aita_sim.world.spatial import close_pairs
+
+
+class Tally(NamedTuple):
+    """What a recorded step takes of the world (:meth:`World.tally`)."""
+
+    supply: np.ndarray  # int64 [3]: robots in the arena working on each task (the true w)
+    processed: int  # resources fully processed so far
+    total_work: np.ndarray  # int64 [3]: the swarm's cumulative drops per task
 
 
 @dataclass
@@ -155,15 +164,20 @@ class World:
         """Area code of every robot."""
         return areas_of(self.state.pos, self.arena.areas)
 
+    def tally(self) -> Tally:
+        """The supply, the processed count and the total work now, in one compiled pass (what a
+        recorded step takes of the world: ~6 us at 40 robots, ~21 as the three below)."""
+        s = self.state
+        supply, processed, total = kernel.tally(s.active, s.failed, s.task, s.state, s.work, s.res_stage, PROCESSED)
+        return Tally(supply, int(processed), total)
+
     def processed(self) -> int:
         """Resources fully processed so far."""
         return int(np.count_nonzero(self.state.res_stage == PROCESSED))
 
     def supply(self) -> np.ndarray:
         """Robots in the arena working on each task (the true w)."""
-        s = self.state
-        working = self.live & is_working(s.state) & (s.task >= 0)
-        return np.bincount(s.task[working], minlength=N_TASKS)[:N_TASKS]
+        return self.tally().supply
 
     def total_work(self) -> np.ndarray:
         """Cumulative drops per task by the whole swarm."""

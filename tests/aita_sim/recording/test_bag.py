@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 
 from aita_allocators import graph as topics
@@ -24,15 +25,24 @@ def _messages(seed: int) -> list[tuple[str, int, bytes]]:
     return out
 
 
-def test_the_bag_is_byte_for_byte_what_rosbags_writes(tmp_path: Path) -> None:
+@pytest.mark.parametrize("batches", [False, True])
+def test_the_bag_is_byte_for_byte_what_rosbags_writes(tmp_path: Path, batches: bool) -> None:
     recorded = topics.recorded_topics(4, False)
     messages = _messages(7)
     # The same folder name: the .mcap's own copy of the metadata names its file.
     (tmp_path / "ours").mkdir()
     (tmp_path / "theirs").mkdir()
     with BagWriter(tmp_path / "ours" / "bag", recorded) as ours:
-        for topic, stamp, data in messages:
-            ours.write(topic, stamp, data)
+        if batches:  # batches of 1 to 400 messages, some across a chunk's end
+            sizes = np.random.default_rng(1).integers(1, 400, len(messages))
+            start = 0
+            for size in sizes:
+                ours.write_many(messages[start:start + size])
+                start += size
+            assert start >= len(messages)
+        else:
+            for topic, stamp, data in messages:
+                ours.write(topic, stamp, data)
     store = typestore()
     with Writer(tmp_path / "theirs" / "bag", version=9, storage_plugin=StoragePlugin.MCAP) as theirs:
         theirs.set_custom_data(BAG_FORMAT_KEY, BAG_FORMAT)

@@ -54,7 +54,7 @@ def test_a_row_is_the_robots_own_status(status_batch) -> None:
     written = Serializer().statuses(rows, 77)
     assert [robot for robot, _ in written] == ids.tolist()
     for i, (_, data) in enumerate(written):
-        msg = deserialize_message(data, RobotStatus)
+        msg = deserialize_message(bytes(data), RobotStatus)
         assert (msg.step, msg.robot_id, msg.task, msg.state) == (77, ids[i], rows.task[i], rows.state[i])
         assert (msg.live, msg.go_home, msg.carrying) == (rows.live[i], rows.go_home[i], rows.carrying[i])
         assert (msg.pose.x, msg.pose.y, msg.pose.theta) == tuple(rows.pose[i])
@@ -67,3 +67,49 @@ def test_a_row_is_the_robots_own_status(status_batch) -> None:
         np.testing.assert_array_equal(np.asarray(msg.known_heard_step), packets.heard[i, known])
         np.testing.assert_array_equal(np.asarray(msg.known_work).reshape(-1, 3), packets.work[i, known])
         assert msg.allocator_data[0] == packets.data[i, 0] and list(msg.allocator_data[1:]) == [0.0] * 3
+
+
+def test_the_batched_messages_are_what_rosbags_serialises_one_by_one(status_batch) -> None:
+    """Reused message objects and shared buffers change nothing: each message is the bytes of
+    rosbags' own ``serialize_cdr`` of a message made for it, across buffer boundaries too."""
+    from aita_sim.recording.cdr import _store
+
+    store, cdr = _store(), Serializer()
+    types = store.types
+    seal = np.zeros(32, np.uint8)
+
+    def stamp(step: int) -> object:
+        sec, nanosec = divmod(messages.stamp_ns(step, 0.1), 10**9)
+        return types["builtin_interfaces/msg/Time"](sec=sec, nanosec=nanosec)
+
+    steps = list(range(0, 70_000, 7))  # 10,000 clocks: two 64 KiB buffers
+    for step, data in zip(steps, cdr.clocks(steps, 0.1)):
+        clock = types["rosgraph_msgs/msg/Clock"](clock=stamp(step))
+        assert data == store.serialize_cdr(clock, "rosgraph_msgs/msg/Clock")
+    rng = np.random.default_rng(3)
+    rows = [(s, rng.random(3) * 100, rng.integers(0, 40, 3), int(rng.integers(0, 2000))) for s in steps[:500]]
+    for (step, demand, supply, processed), data in zip(rows, cdr.demand_supplies(rows, 0.1)):
+        msg = types["aita_msgs/msg/DemandSupply"](step, seal, stamp(step), demand, supply.astype(np.uint16), processed)
+        assert data == store.serialize_cdr(msg, "aita_msgs/msg/DemandSupply")
+    counts = [(s, RadioCounts(*(int(v) for v in rng.integers(0, 2**31, 5)))) for s in steps[:500]]
+    for (step, c), data in zip(counts, cdr.radio_stats_of(counts)):
+        msg = types["aita_msgs/msg/RadioStats"](step, seal, c.sent, c.lost, c.out_of_range, c.dropped_capacity,
+                                                c.delivered)
+        assert data == store.serialize_cdr(msg, "aita_msgs/msg/RadioStats")
+    _, _, _, rows = status_batch(5, 120, 2, roster=400)  # ~2 KiB a status: buffers fill
+    written = cdr.statuses(rows, 91)
+    assert len(written) == 120
+    for row, (robot, data) in enumerate(written):
+        lo, hi = rows.offsets[row], rows.offsets[row + 1]
+        x, y, theta = rows.pose[row].tolist()
+        msg = types["aita_msgs/msg/RobotStatus"](
+            step=91, robot_id=robot, live=bool(rows.live[row]), task=int(rows.task[row]), state=int(rows.state[row]),
+            go_home=bool(rows.go_home[row]), pose=types["geometry_msgs/msg/Pose2D"](x=x, y=y, theta=theta),
+            carrying=bool(rows.carrying[row]), work_done=rows.work_done[row].astype(np.uint32),
+            demand_belief=rows.demand_belief[row].astype(np.float64),
+            allocator_data=rows.allocator_data[row].astype(np.float64),
+            known_ids=rows.known_ids[lo:hi].astype(np.uint16),
+            known_tasks=rows.known_tasks[lo:hi].astype(np.int8), known_states=rows.known_states[lo:hi].astype(np.uint8),
+            known_work=rows.known_work[lo:hi].astype(np.uint32).reshape(-1),
+            known_heard_step=rows.known_heard_step[lo:hi].astype(np.uint32))
+        assert data == store.serialize_cdr(msg, "aita_msgs/msg/RobotStatus")

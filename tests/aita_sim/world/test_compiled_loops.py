@@ -45,3 +45,24 @@ def test_areas_match_the_arena(experiment) -> None:
         expected[(points[:, 0] >= x0) & (points[:, 0] <= x1) & (points[:, 1] >= y0) & (points[:, 1] <= y1)] = code
     assert (geometry.areas_of(points, arena.areas) == expected).all()
     assert set(np.unique(expected)) == {0, 1, 2, 3}
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 120), st.integers(0, 3000), st.integers(0, 2**31))
+def test_the_tally_is_what_numpy_counts(n: int, m: int, seed: int) -> None:
+    from aita_allocators.core.vocabulary import is_working
+    from aita_sim.world import kernel
+    from aita_sim.world.resources import PROCESSED
+
+    rng = np.random.default_rng(seed)
+    active, failed = rng.random(n) < 0.9, rng.random(n) < 0.1
+    task = rng.integers(-1, 3, n).astype(np.int8)
+    state = rng.integers(0, 5, n).astype(np.int8)
+    work = rng.integers(0, 2**20, (n, 3)).astype(np.uint32)
+    stage = rng.integers(0, 4, m).astype(np.uint8)
+    supply, processed, total = kernel.tally(active, failed, task, state, work, stage, PROCESSED)
+    working = active & ~failed & is_working(state) & (task >= 0)
+    np.testing.assert_array_equal(supply, np.bincount(task[working], minlength=3)[:3])
+    assert processed == np.count_nonzero(stage == PROCESSED)
+    np.testing.assert_array_equal(total, work.sum(axis=0, dtype=np.int64))
+    assert supply.dtype == total.dtype == np.int64
