@@ -68,35 +68,44 @@ class _McapStorage(McapWriter):
 
     def write_many(self, records: Iterable[tuple[Connection, int, bytes | memoryview]]) -> None:
         """Append messages in order: their records joined and written at once, a chunk closed
-        where writing them one by one would close it."""
+        where writing them one by one would close it (its time range kept in locals meanwhile)."""
         chunk = self.chunk
         bio, index, stats = chunk.bio, chunk.msgs, self.channel_stats
         offset = bio.tell()
+        lo, hi = chunk.message_start_time, chunk.message_end_time
+        pack, head = _MESSAGE_RECORD.pack, _MESSAGE_RECORD.size
         pieces: list[bytes | memoryview] = []
         for connection, timestamp, data in records:
             cid = connection.id
-            if timestamp < self.message_start_time:
-                self.message_start_time = timestamp
-            if timestamp > self.message_end_time:
-                self.message_end_time = timestamp
+            if timestamp < lo:
+                lo = timestamp
+            if timestamp > hi:
+                hi = timestamp
             stats[cid] += 1
-            if timestamp < chunk.message_start_time:
-                chunk.message_start_time = timestamp
-            if timestamp > chunk.message_end_time:
-                chunk.message_end_time = timestamp
             index[cid].append((timestamp, offset))
-            pieces.append(_MESSAGE_RECORD.pack(0x05, _MESSAGE_FIELDS + len(data), cid, 0, timestamp, timestamp))
+            size = len(data)
+            pieces.append(pack(0x05, _MESSAGE_FIELDS + size, cid, 0, timestamp, timestamp))
             pieces.append(data)
-            offset += _MESSAGE_RECORD.size + len(data)
+            offset += head + size
             if offset > _CHUNK_BYTES:
                 bio.write(b"".join(pieces))
                 pieces = []
-                self.close_chunk()
+                self._close_chunk_at(lo, hi)
                 chunk = self.chunk
                 bio, index = chunk.bio, chunk.msgs
                 offset = bio.tell()
+                lo, hi = chunk.message_start_time, chunk.message_end_time
         if pieces:
             bio.write(b"".join(pieces))
+        chunk.message_start_time, chunk.message_end_time = lo, hi
+        self.message_start_time = min(self.message_start_time, lo)
+        self.message_end_time = max(self.message_end_time, hi)
+
+    def _close_chunk_at(self, lo: int, hi: int) -> None:
+        self.chunk.message_start_time, self.chunk.message_end_time = lo, hi
+        self.message_start_time = min(self.message_start_time, lo)
+        self.message_end_time = max(self.message_end_time, hi)
+        self.close_chunk()
 
     def close_chunk(self) -> None:
         """rosbags' chunk record, its message indexes packed in one call each (rosbags writes
@@ -130,8 +139,9 @@ class _McapStorage(McapWriter):
 
 
 class _Writer(Writer):
-    """rosbags' rosbag2 writer on :class:`_McapStorage`, without the per-message check that the
-    connection is one of its own (a list search; :class:`BagWriter` only writes its own)."""
+    """rosbags' rosbag2 writer on :class:`_McapStorage`, without its per-message bookkeeping
+    (a list search for the connection, a count and the time range: the storage keeps the same
+    counts and range, taken over when the bag closes)."""
 
     STORAGE_PLUGINS = {**Writer.STORAGE_PLUGINS, StoragePlugin.MCAP: _McapStorage}
 
@@ -142,13 +152,13 @@ class _Writer(Writer):
         """Append messages in order (as many :meth:`write` calls would)."""
         assert isinstance(self.storage, _McapStorage)
         self.storage.write_many(records)
-        counts = self.counts
-        for connection, timestamp, _ in records:
-            counts[connection.id] += 1
-            if timestamp < self.min_timestamp:
-                self.min_timestamp = timestamp
-            if timestamp > self.max_timestamp:
-                self.max_timestamp = timestamp
+
+    def close(self) -> None:
+        storage = self.storage
+        assert isinstance(storage, _McapStorage)
+        self.counts = dict(storage.channel_stats)
+        self.min_timestamp, self.max_timestamp = storage.message_start_time, storage.message_end_time
+        super().close()
 
 
 class BagWriter:

@@ -57,24 +57,27 @@ class Serializer:
         self._snapshot = types["aita_msgs/msg/WorldSnapshot"]
 
     def _each(self, typename: str, messages: Iterable[Any]) -> list[memoryview]:
-        """Every message (a reused object may come again, changed) as its CDR bytes, read-only
-        views of buffers shared by many messages."""
+        """Every message (a reused object may come again, changed) as its CDR bytes, views of
+        buffers shared by many messages."""
         store = self._store
         msgdef = store.get_msgdef(typename)
         getsize, serialize = msgdef.getsize_cdr, msgdef.serialize_cdr_le
         out = []
-        buffer, pos = memoryview(bytearray(0)), 0
+        buffer, pos, capacity = memoryview(bytearray(0)), 4, 0
         for msg in messages:
             size = 4 + getsize(0, msg, store)
-            if pos + size > len(buffer):
-                buffer, pos = memoryview(bytearray(max(_BUFFER_BYTES, size))), 0
-            buffer[pos:pos + 4] = _HEADER
-            # As rosbags does: the body is aligned from its own start, after the header.
-            end = serialize(buffer[pos + 4:pos + size], 0, msg, store)
-            if end + 4 != size:
-                raise AssertionError(f"{typename}: serialised {end + 4} bytes, sized {size}")
-            out.append(buffer[pos:pos + size].toreadonly())
-            pos += size
+            # Each message starts 4 bytes before a multiple of 8, so its body (after the
+            # header) is aligned in the buffer as rosbags aligns it from the body's own start.
+            start = (pos + 4 + 7) & -8
+            if start - 4 + size > capacity:
+                capacity = max(_BUFFER_BYTES, size + 8)
+                buffer, start = memoryview(bytearray(capacity)), 8
+            buffer[start - 4:start] = _HEADER
+            end = serialize(buffer, start, msg, store)
+            if end - start + 4 != size:
+                raise AssertionError(f"{typename}: serialised {end - start + 4} bytes, sized {size}")
+            out.append(buffer[start - 4:end])
+            pos = end
         return out
 
     def clocks(self, steps: Sequence[int], dt: float) -> list[memoryview]:
