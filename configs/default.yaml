@@ -122,8 +122,12 @@ record:
   batch_steps: 100
 
 ros:
-  # Robot allocator nodes per process in the ROS engine.
-  robots_per_process: 20
+  # Robot processes per host in the ROS engine, the host's robots spread evenly over them (a
+  # robot the fault schedule kills gets one of its own besides). Messages between processes are
+  # what a step costs, and two cores serve two robot processes best: measured here, DAITA at 100
+  # robots 34 steps/s in five processes of 20, 42 in three, 49-52 in two, 46 in one; at 40
+  # robots PSI 72-75 in two, 65 in one.
+  robot_processes_per_host: 2
   # Seconds the world waits for a robot's assignment before marking it unresponsive (it stands
   # still and stops counting as supply; it is readmitted as soon as it answers a step in time).
   step_timeout_s: 5.0

@@ -101,12 +101,13 @@ def recorded_topics(robots: int, uses_nest: bool) -> dict[str, str]:
     return topics
 
 
-def robot_groups(robots: int, per_process: int, alone: tuple[int, ...] = (),
+def robot_groups(robots: int, processes: int, alone: tuple[int, ...] = (),
                  remote: Sequence[Sequence[int]] = ()) -> list[list[int]]:
     """The robots each robot process hosts: every robot in ``alone`` (those the fault
-    schedule kills) in a process of its own, the others ``per_process`` at a time, each
-    remote host's robots (``remote``, see :mod:`aita_allocators.placement`) in processes of
-    their own after this host's."""
+    schedule kills) in a process of its own, the others of each host spread evenly over
+    ``processes`` processes (fewer when it has fewer robots), each remote host's robots
+    (``remote``, see :mod:`aita_allocators.placement`) in processes of their own after this
+    host's."""
     single = sorted(set(alone))
     away = {r for host in remote for r in host}
     hosts = [[r for r in range(robots) if r not in away]] + [sorted(host) for host in remote]
@@ -114,7 +115,9 @@ def robot_groups(robots: int, per_process: int, alone: tuple[int, ...] = (),
     for members in hosts:
         groups += [[r] for r in members if r in single]
         others = [r for r in members if r not in single]
-        groups += [others[i:i + per_process] for i in range(0, len(others), per_process)]
+        count = min(processes, len(others))
+        bounds = [len(others) * i // count for i in range(count + 1)] if count else []
+        groups += [others[a:b] for a, b in zip(bounds[:-1], bounds[1:])]
     return groups
 
 

@@ -127,10 +127,11 @@ def test_a_node_set_across_two_hosts_equals_the_in_process_run(two_hosts: TwoHos
     for key in set(expected) - {"engine", "wall_s"}:
         assert ran[key] == expected[key], (key, ran[key], expected[key])
     assert ran["rejected"] == {}
-    # Host b's robots ran in b's namespace (one process, or two with robot 7 alone), and
-    # their counts came back to the run folder.
+    # Host b's robots ran in b's namespace (ros.robot_processes_per_host: two processes, and
+    # robot 7 alone in a third when the fault schedule kills it), and their counts came back
+    # to the run folder.
     assert set(marker.read_text().split()) == {netns_inode(two_hosts.b)}
-    assert len(marker.read_text().split()) == (2 if extra else 1)
+    assert len(marker.read_text().split()) == (3 if extra else 2)
     assert list((out / "rejected").glob("b-robot*.json"))
     assert "/robot_9" in nodes, nodes
     # Every process is gone from both hosts; the run key too.

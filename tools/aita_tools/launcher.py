@@ -2,7 +2,7 @@
 separate processes, waits for the run to end, stops everything by PID.
 
 Processes: the recorder, the nest, the radio (allocators that talk), the robots in
-groups of ``ros.robots_per_process`` (one EventsExecutor each), and the world, which waits
+``ros.robot_processes_per_host`` groups a host (one EventsExecutor each), and the world, which waits
 for the complete graph before stepping. Children die with the launcher (PR_SET_PDEATHSIG)
 and run on this run's own ROS domain, on loopback only. The run's key (``run.key``, see
 :mod:`aita_allocators.ros.seal`) is written before the first process starts and removed

@@ -9,9 +9,10 @@ from aita_allocators.placement import remote_robots
 
 
 def robot_processes(exp: Any) -> list[list[int]]:
-    """Every robot process's robots: robots the fault schedule kills alone, the others
-    ``ros.robots_per_process`` at a time, no process spanning two hosts (``ros.hosts``)."""
+    """Every robot process's robots: robots the fault schedule kills alone, the others of each
+    host spread over ``ros.robot_processes_per_host`` processes, no process spanning two hosts
+    (``ros.hosts``)."""
     faults = exp.world.faults
-    return graph.robot_groups(exp.run.robots, exp.ros.robots_per_process,
+    return graph.robot_groups(exp.run.robots, exp.ros.robot_processes_per_host,
                               faults.fail_robots if faults.fail_at is not None else (),
                               remote_robots(exp.ros.hosts))
