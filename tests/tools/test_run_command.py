@@ -185,7 +185,7 @@ def test_bench_measures_one_row_per_case_and_what_recording_keeps(tmp_path: Path
     result = aita("bench", "--json", "--robots", "40", "--allocator", "gta", "--steps", "30", "--out", str(tmp_path))
     assert result.returncode == 0, result.stderr
     rows = [json.loads(line) for line in result.stdout.splitlines()]
-    assert [r["allocator"] for r in rows] == ["gta"]  # an allocator outside the default cases: once
+    assert [r["allocator"] for r in rows] == ["gta"]  # one row per case
     result = aita("bench", "--json", "--robots", "40", "--allocator", "daita", "--steps", "30", "--out", str(tmp_path))
     rows = [json.loads(line) for line in result.stdout.splitlines()]
     recorded = [r for r in rows if r.get("recorded")]

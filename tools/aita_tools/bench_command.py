@@ -1,7 +1,7 @@
 """``aita bench``: how fast the engines step, as JSON (a benchmark, not a test).
 
-In-process cases: 40 robots (avoidance on) for the allocators that talk and for RND, and
-100 / 1,000 / 10,000 robots in arenas grown at equal density (arena scaled by
+In-process cases: every allocator at 40 robots (avoidance on), and DAITA and RND at
+100, RND at 1,000 and 10,000 robots, in arenas grown at equal density (arena scaled by
 sqrt(N / 40), resources by N / 40). Recording is off: this measures stepping; one more row
 measures DAITA at 40 robots recording its bag as a run does, beside the same unrecorded.
 """
@@ -18,8 +18,15 @@ from typing import Any
 from aita_tools.config_files import load_experiment
 from aita_tools.errors import UserError
 
-INPROC_CASES = [(40, "daita"), (40, "caita"), (40, "psi"), (40, "rnd"), (100, "daita"), (100, "rnd"),
-                (1000, "rnd"), (10000, "rnd")]
+# Beyond every allocator at 40 robots: the swarm sizes measured by default.
+LARGER_CASES = [(100, "daita"), (100, "rnd"), (1000, "rnd"), (10000, "rnd")]
+
+
+def inproc_cases() -> list[tuple[int, str]]:
+    """The in-process cases: every registered allocator at 40 robots, then larger swarms."""
+    from aita_allocators.algorithms import available
+
+    return [(40, name) for name in sorted(available())] + LARGER_CASES
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -117,7 +124,7 @@ def main(args: argparse.Namespace) -> int:
     if args.engine == "ros":
         rows = bench_ros(args)
     else:
-        cases = INPROC_CASES
+        cases = inproc_cases()
         if args.robots:
             try:
                 wanted = {int(v) for v in args.robots.split(",")}
