@@ -341,8 +341,12 @@ def test_forged_and_replayed_messages_leave_the_run_as_it_was(tmp_path: Path, al
     from aita_allocators import graph
 
     out = tmp_path / "ros"
+    # One robot process, as this test always ran: a second group decides it may answer when its
+    # status publisher has matched as many readers as the world, the recorder and the radio are,
+    # and the forger's reader counts too, so its step-0 broadcasts can miss the radio (a known
+    # limit of the readiness check, see the README's limits).
     args = ["--robots", "6", "--steps", "400", "--allocator", allocator, "--set", "run.target_processed=null",
-            "--quiet", "--no-figures"]
+            "--set", "ros.robot_processes_per_host=1", "--quiet", "--no-figures"]
     launcher = subprocess.Popen([sys.executable, "-m", "aita_tools.cli", "run", "--engine", "ros", *args,
                                  "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                 env=FRESH_ENV)
