@@ -112,15 +112,10 @@ class StepRecorder:
             return
         s = world.state
         robots = np.flatnonzero(talking)
-        if robots.shape[0] < talking.shape[0]:
-            decision = decision.rows(robots)
-            packets = packets.rows_at(robots) if len(packets) else packets
-        else:
-            # Everyone talks (the usual case): the table copies what it takes of the broadcasts,
-            # and the decision's arrays are copied here (the allocator may reuse them).
-            decision = Decision(task=decision.task.copy(), state=decision.state.copy(), potential=decision.potential,
-                                go_home=decision.go_home.copy(), report=decision.report,
-                                demand_belief=decision.demand_belief.copy())
+        decision = decision.rows(robots)  # copies: the allocator may reuse its arrays
+        if len(packets) and robots.shape[0] < talking.shape[0]:
+            # When everyone talks (the usual case) the table copies what it takes of them itself.
+            packets = packets.rows_at(robots)
         # The same rows the ROS robot processes send, one RobotStatus each, as the ROS recorder writes them.
         rows = status_rows.table(robots, np.ones(robots.shape[0], bool), decision, packets,
                                  np.stack([s.pos[robots, 0], s.pos[robots, 1], s.heading[robots]], axis=1),

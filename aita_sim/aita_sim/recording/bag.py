@@ -97,14 +97,16 @@ class _McapStorage(McapWriter):
                 lo, hi = chunk.message_start_time, chunk.message_end_time
         if pieces:
             bio.write(b"".join(pieces))
-        chunk.message_start_time, chunk.message_end_time = lo, hi
+        self._note_range(lo, hi)
+
+    def _note_range(self, lo: int, hi: int) -> None:
+        """The open chunk's time range is [lo, hi]; the bag's grows to hold it."""
+        self.chunk.message_start_time, self.chunk.message_end_time = lo, hi
         self.message_start_time = min(self.message_start_time, lo)
         self.message_end_time = max(self.message_end_time, hi)
 
     def _close_chunk_at(self, lo: int, hi: int) -> None:
-        self.chunk.message_start_time, self.chunk.message_end_time = lo, hi
-        self.message_start_time = min(self.message_start_time, lo)
-        self.message_end_time = max(self.message_end_time, hi)
+        self._note_range(lo, hi)
         self.close_chunk()
 
     def close_chunk(self) -> None:
