@@ -21,6 +21,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/WorldStep.msg"
   "msg/NestReady.msg"
   "msg/RecorderReady.msg"
+  "msg/RobotsReady.msg"
+  "msg/RadioReady.msg"
   "srv/Report.srv"
   DEPENDENCIES builtin_interfaces geometry_msgs
 )

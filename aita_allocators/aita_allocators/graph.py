@@ -4,21 +4,25 @@ profiles themselves are in :mod:`aita_allocators.ros.qos`; this module imports n
 | topic | type | from -> to | QoS |
 |---|---|---|---|
 | /clock | rosgraph_msgs/Clock | world -> viewers (sim time); bag: the recorder's, per step | reliable, depth 10 |
-| /world/sensing | aita_msgs/WorldSensing | world -> every robot (its row), radio, nest | reliable, depth 10 |
-| /world/finished | aita_msgs/WorldStep | world -> recorder | reliable + transient local, depth 1 |
-| /robots/status | aita_msgs/RobotStatuses | each robot process -> world, radio, recorder | reliable, depth 100 |
+| /world/sensing | aita_msgs/WorldSensing | world -> every robot (its row), radio, nest | reliable, TL, depth 100 |
+| /world/finished | aita_msgs/WorldStep | world -> recorder | reliable, TL, depth 1 |
+| /robots/status | aita_msgs/RobotStatuses | each robot process -> world, radio, recorder | reliable, TL, depth 100 |
 | /robot_<i>/status (bag only) | aita_msgs/RobotStatus | recorder -> bag, at the status decimation | - |
-| /radio/delivery | aita_msgs/RadioDelivery | radio -> every robot (its packet) | reliable, depth 10 |
-| /radio/stats | aita_msgs/RadioStats | radio, nest -> recorder | reliable, depth 100 |
-| /world/demand_supply | aita_msgs/DemandSupply | world -> recorder | reliable, depth 10 |
-| /world/snapshot | aita_msgs/WorldSnapshot | world -> recorder, viewers | reliable + transient local, depth 1 |
-| /nest/demand_supply | aita_msgs/DemandSupply | nest -> recorder | reliable, depth 10 |
+| /radio/delivery | aita_msgs/RadioDelivery | radio -> every robot (its packet) | reliable, TL, depth 100 |
+| /radio/stats | aita_msgs/RadioStats | radio, nest -> recorder | reliable, TL, depth 100 |
+| /world/demand_supply | aita_msgs/DemandSupply | world -> recorder | reliable, TL, depth 100 |
+| /world/snapshot | aita_msgs/WorldSnapshot | world -> recorder, viewers | reliable, TL, depth 1 |
+| /nest/demand_supply | aita_msgs/DemandSupply | nest -> recorder | reliable, TL, depth 100 |
 | /world/poses | geometry_msgs/PoseArray | world -> RViz, Foxglove; bag: beside each snapshot | best effort, depth 1 |
 | /world/markers | visualization_msgs/MarkerArray | world -> viewers; bag: beside each snapshot | best effort, depth 1 |
 | /world/resources | sensor_msgs/PointCloud2 | world -> viewers (at snapshots); bag: as markers | best effort, 1 |
 | /nest/report (service) | aita_msgs/srv/Report | robots -> nest | services default |
-| /nest/ready | aita_msgs/NestReady (the nest's PID) | nest -> world | reliable + transient local, depth 1 |
-| /recorder/ready | aita_msgs/RecorderReady | recorder -> world | reliable + transient local, depth 1 |
+| /nest/ready | aita_msgs/NestReady (the nest's PID) | nest -> world | reliable, TL, depth 1 |
+| /recorder/ready | aita_msgs/RecorderReady | recorder -> world | reliable, TL, depth 1 |
+| /robots/ready | aita_msgs/RobotsReady (PID, robots) | robot processes -> world | reliable, TL, depth 1 |
+| /radio/ready | aita_msgs/RadioReady | radio -> world | reliable, TL, depth 1 |
+
+(TL: transient local.)
 
 Per step the data plane moves one sensing message, one RobotStatuses per robot process and
 one radio delivery, statuses in both as a StatusRows table (flat arrays, a row per robot): a
@@ -34,8 +38,10 @@ are read by no node of the run, and the recorder writes its own.
 Why reliable where the radio models loss: loss, range and capacity are applied by the radio
 node with seeded draws; the transport itself must not lose a packet on top, or runs stop
 being reproducible and the lock step waits for messages that never come. The viewers' topics
-are best effort: a missed frame is harmless. Snapshots are transient local so a late viewer
-gets the latest one.
+are best effort: a missed frame is harmless. The run's own topics are transient local, so a
+reader that matched a writer late (or a late viewer) still gets what was sent before; the
+world starts only on sealed announcements of every process (the ``*/ready`` topics), never
+on endpoint counts, which any process on the domain could inflate.
 """
 from __future__ import annotations
 
@@ -60,8 +66,14 @@ REPORT_SERVICE = "/nest/report"
 # the world waits for a new PID after a respawn.
 NEST_READY = "/nest/ready"
 # The recorder announces here once its readers have matched every publisher it records; the
-# world's first step waits for it (a reader matched after a sample was sent never gets it).
+# world's first step waits for it.
 RECORDER_READY = "/recorder/ready"
+# Each robot process announces here (its PID and robots) once it hears the world (and the
+# radio); the world's first step waits for every robot.
+ROBOTS_READY = "/robots/ready"
+# The radio announces here once it listens; the world's first step waits for it (allocators
+# that talk).
+RADIO_READY = "/radio/ready"
 
 CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
 SNAPSHOT_TYPE = "aita_msgs/msg/WorldSnapshot"
@@ -137,6 +149,6 @@ def recorded_qos(topic: str) -> TopicQos:
         return TopicQos(reliable=True, transient_local=True, depth=1)
     if topic in FROM_SNAPSHOT:
         return TopicQos(reliable=False, transient_local=False, depth=1)
-    if topic == RADIO_STATS or topic.endswith("/status"):
-        return TopicQos(reliable=True, transient_local=False, depth=100)
+    if topic in (RADIO_STATS, DEMAND_SUPPLY, NEST_VIEW) or topic.endswith("/status"):
+        return TopicQos(reliable=True, transient_local=True, depth=100)
     return TopicQos(reliable=True, transient_local=False, depth=10)

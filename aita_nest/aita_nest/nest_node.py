@@ -69,8 +69,8 @@ class NestNode(Node):
         # The recorder takes the nest's view only under CAITA.
         viewed = self.view_pub.get_subscription_count() >= 1 or not self.clients_needed
         if self.step_sub is None and self.stats_pub.get_subscription_count() >= 1 and viewed:
-            self.step_sub = subscribe_sealed(self, WorldSensing, graph.SENSING, self._on_step, qos.LOCKSTEP, self.key,
-                                             self.rejected)
+            self.step_sub = subscribe_sealed(self, WorldSensing, graph.SENSING, self._on_step, qos.LOCKSTEP_LIVE,
+                                             self.key, self.rejected)
         # Announced once its own reader hears the world too (a reader matched after the first
         # step went out would start at the second), and every robot's client found the service.
         if self.step_sub is not None and self.step_sub.get_publisher_count() >= 1 \

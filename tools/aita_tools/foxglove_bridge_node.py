@@ -50,7 +50,7 @@ class FoxgloveBridgeNode(Node):
         self.stamp_ns = 0
         key = load_run_key(config_file)
         for topic, type_name in sealed.items():
-            subscribe_sealed(self, message_class(type_name), topic, self._sealed(topic), qos.RECORDER, key,
+            subscribe_sealed(self, message_class(type_name), topic, self._sealed(topic), qos.WATCHER, key,
                              self.rejected, raw=True)
         for topic, type_name in viewers.items():
             self.create_subscription(message_class(type_name), topic, self._viewer(topic), qos.VIEWER, raw=True)

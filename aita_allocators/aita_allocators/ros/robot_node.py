@@ -17,6 +17,7 @@ nest's sealed reply (:mod:`aita_allocators.ros.pinning`). Run a group:
 """
 from __future__ import annotations
 
+import os
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -38,7 +39,7 @@ from aita_allocators.ros.seal import Opener, Sealer, load_run_key
 from aita_allocators.ros.status_rows import MalformedRows
 from aita_allocators.ros.validate import Rejections, delivery_problem, rows_problem, sensing_problem
 from aita_allocators.run_config import RunConfig, run_config_from_mapping
-from aita_msgs.msg import RadioDelivery, RobotStatuses, WorldSensing
+from aita_msgs.msg import RadioDelivery, RobotsReady, RobotStatuses, WorldSensing
 from aita_msgs.srv import Report
 
 
@@ -71,8 +72,8 @@ class RobotNode(Node):
         self.report_client = self.create_client(Report, graph.REPORT_SERVICE) if uses_nest(exp.run.allocator) else None
         self.requests = Sealer(key)
         self.replies = Opener(key)
-        # Set by the group once it hears everything it needs (the world sees the group's
-        # publisher only then, so no step-0 message can be lost).
+        # Set by the group once it hears everything it needs (the world starts only once
+        # every group has announced itself).
         self.answer: Any = None
         self.group: RobotGroup | None = None
         fix_parameters(self, self.rejected)
@@ -215,24 +216,28 @@ class RobotGroup:
         self._ready_timer = host.create_timer(0.05, self._check_ready)
 
     def _check_ready(self) -> None:
-        """Join the lock step in two moves: once the group hears the world (and the radio)
-        and every node's own links are up, show the status publisher (the world starts when
-        it sees every group's); once that publisher reaches its readers (the world, the
-        recorder and, for allocators that talk, the radio), answer, from the first step on
-        (a sensing that came meanwhile waits in the nodes)."""
-        if self.status_pub is None:
-            ok = self.host.count_publishers(graph.SENSING) >= 1
-            if self.talks:
-                ok &= self.host.count_publishers(graph.DELIVERY) >= 1
-            if ok and all(node.ready() for node in self.nodes):
-                self.status_pub = SealedPublisher(self.host, RobotStatuses, graph.STATUSES, qos.LOCKSTEP, self.key)
+        """Join the lock step once the group hears the world (and the radio) and every node's
+        own links are up: create the status publisher, answer from the first step on (a
+        sensing that came meanwhile waits in the nodes) and announce the group on its sealed
+        topic, where the world waits for every robot before the first step. A reader that
+        matches the status publisher late gets the first answers from its history (the topic
+        is transient local), so no endpoint count has to be trusted."""
+        ok = self.host.count_publishers(graph.SENSING) >= 1
+        if self.talks:
+            ok &= self.host.count_publishers(graph.DELIVERY) >= 1
+        if not (ok and all(node.ready() for node in self.nodes)):
             return
-        if self.status_pub.get_subscription_count() >= 2 + int(self.talks):
-            self._ready_timer.cancel()
-            for node in self.nodes:
-                node.answer = self._answer
-            for node in self.nodes:
-                node.try_step()
+        self._ready_timer.cancel()
+        self.status_pub = SealedPublisher(self.host, RobotStatuses, graph.STATUSES, qos.LOCKSTEP, self.key)
+        ready_pub = SealedPublisher(self.host, RobotsReady, graph.ROBOTS_READY, qos.LATCHED, self.key)
+        announcement = RobotsReady(step=0, pid=os.getpid(), robots=self.robots)
+        ready_pub.publish(announcement)
+        # Again every second: a flood on the topic must not hide the group for good.
+        self.host.create_timer(1.0, lambda: ready_pub.publish(announcement))
+        for node in self.nodes:
+            node.answer = self._answer
+        for node in self.nodes:
+            node.try_step()
 
     def _answer(self, status: Answer) -> None:
         """Collect a node's status; send the step's statuses once every node has answered

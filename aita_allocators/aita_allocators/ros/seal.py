@@ -90,6 +90,10 @@ class Sealer:
         if len(data) < SEAL_END:
             raise ValueError(f"a message of {len(data)} bytes has no seal field")
         out = bytearray(data)
+        if len(out) % 4:
+            # The middleware pads a payload to whole 4-byte words on the way (and marks it in
+            # the encapsulation header): sealed as sent, or the receiver's MAC would differ.
+            out += bytes(4 - len(out) % 4)
         out[SEAL_START:SEAL_START + NONCE_BYTES] = self.nonce()
         out[SEAL_START + NONCE_BYTES:SEAL_END] = _mac(self.key, topic, out)
         return bytes(out)

@@ -28,7 +28,8 @@ BAG_FORMAT_KEY = "aita_bag_format"
 ROS_DISTRO = "jazzy"
 
 MSG_NAMES = ("Assignment", "RobotStatus", "StatusRows", "RobotStatuses", "WorldSensing", "RadioDelivery", "RadioStats",
-             "DemandSupply", "WorldSnapshot", "WorldStep", "NestReady", "RecorderReady")
+             "DemandSupply", "WorldSnapshot", "WorldStep", "NestReady", "RecorderReady",
+             "RobotsReady", "RadioReady")
 
 
 def _msg_dir() -> Path:

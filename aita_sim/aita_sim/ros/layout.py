@@ -1,5 +1,5 @@
 """The robot processes of a run: which robots each one hosts, on which host. The launcher
-starts them; the world and the radio count them before the first step."""
+starts them; the radio counts them before it listens."""
 from __future__ import annotations
 
 from typing import Any

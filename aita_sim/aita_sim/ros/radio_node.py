@@ -9,6 +9,7 @@ broadcast it kept, or -1; each delivered broadcast once), plus the step's counts
 """
 from __future__ import annotations
 
+import os
 import sys
 import time
 from typing import Any
@@ -25,7 +26,7 @@ from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.seal import load_run_key
 from aita_allocators.ros.status_rows import MalformedRows, StatusTable
 from aita_allocators.ros.validate import Rejections, rows_problem, sensing_problem
-from aita_msgs.msg import RadioDelivery, RadioStats, RobotStatuses, WorldSensing
+from aita_msgs.msg import RadioDelivery, RadioReady, RadioStats, RobotStatuses, WorldSensing
 from aita_sim.radio import Medium
 from aita_sim.recording import messages
 from aita_sim.ros.layout import robot_processes
@@ -66,6 +67,13 @@ class RadioNode(Node):
             if heard and self.delivery_pub.get_subscription_count() >= self.groups:
                 self.step_sub = subscribe_sealed(self, WorldSensing, graph.SENSING, self._on_step, qos.LOCKSTEP,
                                                  self.key, self.rejected)
+                # The world waits for this before its first step (the counts above only pace
+                # the start: what a reader matched late missed comes from the writers' history).
+                ready_pub = SealedPublisher(self, RadioReady, graph.RADIO_READY, qos.LATCHED, self.key)
+                announcement = RadioReady(step=0, pid=os.getpid())
+                ready_pub.publish(announcement)
+                # Again every second: a flood on the topic must not hide the radio for good.
+                self.create_timer(1.0, lambda: ready_pub.publish(announcement))
             return
         now = time.perf_counter()
         for step, since in list(self.first_seen.items()):

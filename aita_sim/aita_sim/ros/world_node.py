@@ -15,8 +15,10 @@ launcher: the world announces the transition (:mod:`aita_sim.ros.control`) and h
 until the launcher acknowledges on stdin (the nest process is dead); at ``up`` it waits for
 the acknowledgement (respawned) and then for the new nest's /nest/ready, so the outage
 covers exactly the scheduled steps. The viewers' topics are built in :mod:`aita_sim.ros.viewers`.
+The first step goes out once every robot process, the radio, the nest (CAITA) and the
+recorder have announced themselves on their sealed ``*/ready`` topics.
 Everything it sends on aita_msgs topics is sealed with the run's key and it hears only sealed
-statuses and nest announcements (:mod:`aita_allocators.ros.pinning`).
+statuses and announcements (:mod:`aita_allocators.ros.pinning`).
 """
 from __future__ import annotations
 
@@ -44,10 +46,19 @@ from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.seal import load_run_key
 from aita_allocators.ros.status_rows import MalformedRows
 from aita_allocators.ros.validate import Rejections, rows_problem
-from aita_msgs.msg import DemandSupply, NestReady, RecorderReady, RobotStatuses, WorldSensing, WorldSnapshot, WorldStep
+from aita_msgs.msg import (
+    DemandSupply,
+    NestReady,
+    RadioReady,
+    RecorderReady,
+    RobotsReady,
+    RobotStatuses,
+    WorldSensing,
+    WorldSnapshot,
+    WorldStep,
+)
 from aita_sim.recording import messages
 from aita_sim.ros import control
-from aita_sim.ros.layout import robot_processes
 from aita_sim.ros.parameters import declared_experiment
 from aita_sim.ros.viewers import Scene, resource_cloud
 from aita_sim.schedule import NestEvent, Schedule
@@ -73,7 +84,7 @@ class WorldNode(Node):
         self.rejected = Rejections(self.get_logger())
         # /clock and the viewers' topics are of standard types and carry no seal: no node of
         # the run reads them (the recorder makes its own from the sealed topics).
-        self.clock_pub = self.create_publisher(Clock, graph.CLOCK, qos.COUNTERS)
+        self.clock_pub = self.create_publisher(Clock, graph.CLOCK, qos.STATE)
         self.sensing_pub = SealedPublisher(self, WorldSensing, graph.SENSING, qos.LOCKSTEP, key)
         self.demand_pub = SealedPublisher(self, DemandSupply, graph.DEMAND_SUPPLY, qos.COUNTERS, key)
         self.snapshot_pub = SealedPublisher(self, WorldSnapshot, graph.SNAPSHOT, qos.LATCHED, key)
@@ -82,7 +93,6 @@ class WorldNode(Node):
         self.markers_pub = self.create_publisher(MarkerArray, graph.MARKERS, qos.VIEWER)
         self.resources_pub = self.create_publisher(PointCloud2, graph.RESOURCES, qos.VIEWER)
         subscribe_sealed(self, RobotStatuses, graph.STATUSES, self._on_statuses, qos.LOCKSTEP, key, self.rejected)
-        self.groups = len(robot_processes(exp))
         # Per robot that answered this step: its task, state and go_home.
         self.answers: dict[int, tuple[int, int, bool]] = {}
         self.responsive = np.ones(self.n, bool)
@@ -105,6 +115,13 @@ class WorldNode(Node):
         self.recorder_ready = False
         subscribe_sealed(self, RecorderReady, graph.RECORDER_READY, self._on_recorder_ready, qos.LATCHED_READER, key,
                          self.rejected)
+        self.robots_announced: set[int] = set()
+        subscribe_sealed(self, RobotsReady, graph.ROBOTS_READY, self._on_robots_ready, qos.LATCHED_READER, key,
+                         self.rejected)
+        self.radio_ready = False
+        if self.talks:
+            subscribe_sealed(self, RadioReady, graph.RADIO_READY, self._on_radio_ready, qos.LATCHED_READER, key,
+                             self.rejected)
         if self.faults.nest_down_at is not None:
             threading.Thread(target=self._read_control, daemon=True).start()
         self.started = False
@@ -116,17 +133,14 @@ class WorldNode(Node):
     # -------------------------------------------------------------------- start-up and timeouts
 
     def _graph_ready(self) -> bool:
-        # A robot process creates its status publisher only once it hears the world (and the
-        # radio), so a status publisher per robot process means every robot is in.
-        ok = self.count_publishers(graph.STATUSES) >= self.groups
-        for pub in (self.demand_pub, self.snapshot_pub, self.finished_pub):
-            ok &= pub.get_subscription_count() >= 1
-        # Every robot process, the radio (allocators that talk) and the nest, which listens in
-        # every run: counting it only under CAITA let the world start before the radio listened.
-        ok &= self.sensing_pub.get_subscription_count() >= self.groups + int(self.talks) + 1
-        # Under CAITA, the nest has announced that every robot's client found its service.
+        # Sealed announcements only: every robot (each robot process names its robots), the
+        # radio (allocators that talk), the nest under CAITA (every robot's client found its
+        # service) and the recorder. Endpoint counts would do for the run alone, but any
+        # process on the domain can inflate them; and since the run's topics are transient
+        # local, a reader that matched late still gets the first step from the history.
+        ok = len(self.robots_announced) == self.n
+        ok &= self.radio_ready or not self.talks
         ok &= self.nest_pid is not None or not self.uses_nest
-        # The recorder's readers hear every publisher (else the first step's messages may miss the bag).
         ok &= self.recorder_ready
         return bool(ok)
 
@@ -136,6 +150,16 @@ class WorldNode(Node):
 
     def _on_recorder_ready(self, msg: RecorderReady) -> None:
         self.recorder_ready = True
+
+    def _on_robots_ready(self, msg: RobotsReady) -> None:
+        robots = np.asarray(msg.robots, np.int64)
+        if robots.size and (robots.min() < 0 or robots.max() >= self.n):
+            self.rejected.drop(graph.ROBOTS_READY, f"robot ids outside 0..{self.n - 1}")
+            return
+        self.robots_announced.update(robots.tolist())
+
+    def _on_radio_ready(self, msg: RadioReady) -> None:
+        self.radio_ready = True
 
     def _on_nest_ready(self, msg: NestReady) -> None:
         self.nest_pid = int(msg.pid)

@@ -31,7 +31,7 @@ def statuses(step: int = 3) -> bytes:
 def test_every_message_of_the_data_plane_is_sealed() -> None:
     names = {t.__name__ for t in sealed_types()}
     assert names == {"WorldSensing", "RobotStatuses", "RadioDelivery", "WorldSnapshot", "DemandSupply",
-                     "RadioStats", "WorldStep", "NestReady", "RecorderReady"}
+                     "RadioStats", "WorldStep", "NestReady", "RecorderReady", "RobotsReady", "RadioReady"}
 
 
 @pytest.mark.parametrize("msg_type", sealed_types(), ids=lambda t: t.__name__)
@@ -129,3 +129,14 @@ def test_dropped_messages_are_summed_per_topic_over_the_processes(tmp_path: Path
     write_rejections(tmp_path / "config.yaml", "other", rejections_of([Node()]))
     assert read_rejections(tmp_path) == {graph.SENSING: 1, graph.STATUSES: 4}
     assert read_rejections(tmp_path / "nothing") == {}
+
+
+def test_a_message_of_odd_length_is_sealed_as_whole_words_the_wire_keeps() -> None:
+    """The middleware pads a payload to 4-byte words: a seal over the unpadded bytes would
+    not check on arrival, so the sealer pads first (CDR readers ignore the trailing zeros)."""
+    raw = serialize_message(msgs.RobotsReady(pid=7, robots=[0, 1, 2]))
+    assert len(raw) % 4
+    data = seal.Sealer(KEY).seal(graph.ROBOTS_READY, raw)
+    assert len(data) % 4 == 0 and data[len(raw):] == bytes(len(data) - len(raw))
+    assert seal.Opener(KEY).problem(graph.ROBOTS_READY, data) is None
+    assert list(deserialize_message(seal.unsealed(data), msgs.RobotsReady).robots) == [0, 1, 2]

@@ -248,7 +248,8 @@ class Forger:
         self.types = {graph.STATUSES: m.RobotStatuses, graph.SENSING: m.WorldSensing, graph.DELIVERY: m.RadioDelivery,
                       graph.SNAPSHOT: m.WorldSnapshot, graph.DEMAND_SUPPLY: m.DemandSupply,
                       graph.RADIO_STATS: m.RadioStats, graph.NEST_VIEW: m.DemandSupply, graph.FINISHED: m.WorldStep,
-                      graph.NEST_READY: m.NestReady, graph.RECORDER_READY: m.RecorderReady, graph.CLOCK: Clock}
+                      graph.NEST_READY: m.NestReady, graph.RECORDER_READY: m.RecorderReady,
+                      graph.ROBOTS_READY: m.RobotsReady, graph.RADIO_READY: m.RadioReady, graph.CLOCK: Clock}
         self.pubs = {topic: self.node.create_publisher(cls, topic, q) for topic, cls in self.types.items()}
         self.step = 0
         self.real: dict[str, bytes] = {}
@@ -302,6 +303,8 @@ class Forger:
         self.pubs[g.FINISHED].publish(m.WorldStep(step=k))
         self.pubs[g.NEST_READY].publish(m.NestReady(pid=os.getpid() + self.sent))
         self.pubs[g.RECORDER_READY].publish(m.RecorderReady(pid=os.getpid()))
+        self.pubs[g.ROBOTS_READY].publish(m.RobotsReady(pid=os.getpid(), robots=list(range(n))))
+        self.pubs[g.RADIO_READY].publish(m.RadioReady(pid=os.getpid()))
         self.pubs[g.CLOCK].publish(self.types[g.CLOCK]())
         for topic, data in self.real.items():
             self.pubs[topic].publish(data)  # a replayed copy
@@ -341,12 +344,10 @@ def test_forged_and_replayed_messages_leave_the_run_as_it_was(tmp_path: Path, al
     from aita_allocators import graph
 
     out = tmp_path / "ros"
-    # One robot process, as this test always ran: a second group decides it may answer when its
-    # status publisher has matched as many readers as the world, the recorder and the radio are,
-    # and the forger's reader counts too, so its step-0 broadcasts can miss the radio (a known
-    # limit of the readiness check, see the README's limits).
+    # Two robot processes (the default): the forger's endpoints inflate every count a process
+    # could go by, so the run must start on its sealed announcements alone.
     args = ["--robots", "6", "--steps", "400", "--allocator", allocator, "--set", "run.target_processed=null",
-            "--set", "ros.robot_processes_per_host=1", "--quiet", "--no-figures"]
+            "--quiet", "--no-figures"]
     launcher = subprocess.Popen([sys.executable, "-m", "aita_tools.cli", "run", "--engine", "ros", *args,
                                  "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                 env=FRESH_ENV)
@@ -369,8 +370,8 @@ def test_forged_and_replayed_messages_leave_the_run_as_it_was(tmp_path: Path, al
         assert a[key] == b[key], (key, a[key], b[key])
     rejected = a["rejected"]
     expected = {graph.STATUSES, graph.SENSING, graph.SNAPSHOT, graph.DEMAND_SUPPLY, graph.RADIO_STATS,
-                graph.FINISHED, graph.RECORDER_READY, "/world/set_parameters"}
-    expected |= {graph.DELIVERY} if allocator == "daita" else {graph.NEST_READY, graph.NEST_VIEW,
+                graph.FINISHED, graph.RECORDER_READY, graph.ROBOTS_READY, "/world/set_parameters"}
+    expected |= {graph.DELIVERY, graph.RADIO_READY} if allocator == "daita" else {graph.NEST_READY, graph.NEST_VIEW,
                                                                 graph.REPORT_SERVICE}
     assert expected <= set(rejected), rejected
     assert json.loads((out / "summary.json").read_text())["rejected"] == rejected
