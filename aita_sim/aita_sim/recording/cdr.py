@@ -56,9 +56,10 @@ class Serializer:
         self._pose = types["geometry_msgs/msg/Pose2D"]
         self._snapshot = types["aita_msgs/msg/WorldSnapshot"]
 
-    def _each(self, typename: str, messages: Iterable[Any]) -> list[memoryview]:
+    def _each(self, typename: str, messages: Iterable[Any], buffer_bytes: int = _BUFFER_BYTES) -> list[memoryview]:
         """Every message (a reused object may come again, changed) as its CDR bytes, views of
-        buffers shared by many messages."""
+        buffers of at least ``buffer_bytes`` shared by many messages (0: one message, a buffer
+        of its own size)."""
         store = self._store
         msgdef = store.get_msgdef(typename)
         getsize, serialize = msgdef.getsize_cdr, msgdef.serialize_cdr_le
@@ -70,7 +71,7 @@ class Serializer:
             # header) is aligned in the buffer as rosbags aligns it from the body's own start.
             start = (pos + 4 + 7) & -8
             if start - 4 + size > capacity:
-                capacity = max(_BUFFER_BYTES, size + 8)
+                capacity = max(buffer_bytes, size + 8)
                 buffer, start = memoryview(bytearray(capacity)), 8
             buffer[start - 4:start] = _HEADER
             end = serialize(buffer, start, msg, store)
@@ -80,7 +81,7 @@ class Serializer:
             pos = end
         return out
 
-    def clocks(self, steps: Sequence[int], dt: float) -> list[memoryview]:
+    def clocks(self, steps: Sequence[int], dt: float, buffer_bytes: int = _BUFFER_BYTES) -> list[memoryview]:
         """/clock at each step."""
         time = self._time(sec=0, nanosec=0)
         msg = self._clock(clock=time)
@@ -89,9 +90,10 @@ class Serializer:
             for step in steps:
                 time.sec, time.nanosec = divmod(stamp_ns(step, dt), 1_000_000_000)
                 yield msg
-        return self._each("rosgraph_msgs/msg/Clock", fill())
+        return self._each("rosgraph_msgs/msg/Clock", fill(), buffer_bytes)
 
-    def demand_supplies(self, rows: Sequence[tuple[int, np.ndarray, np.ndarray, int]], dt: float) -> list[memoryview]:
+    def demand_supplies(self, rows: Sequence[tuple[int, np.ndarray, np.ndarray, int]], dt: float,
+                        buffer_bytes: int = _BUFFER_BYTES) -> list[memoryview]:
         """True (or the nest's) demand and supply, each row (step, demand, supply, processed)."""
         time = self._time(sec=0, nanosec=0)
         msg = self._demand_supply(0, _NO_SEAL, time, None, None, 0)
@@ -103,9 +105,10 @@ class Serializer:
                 msg.demand, msg.supply = np.asarray(demand, np.float64), np.asarray(supply, np.uint16)
                 msg.processed = int(processed)
                 yield msg
-        return self._each("aita_msgs/msg/DemandSupply", fill())
+        return self._each("aita_msgs/msg/DemandSupply", fill(), buffer_bytes)
 
-    def radio_stats_of(self, rows: Sequence[tuple[int, RadioCounts]]) -> list[memoryview]:
+    def radio_stats_of(self, rows: Sequence[tuple[int, RadioCounts]],
+                       buffer_bytes: int = _BUFFER_BYTES) -> list[memoryview]:
         """The radio's counters, each row (step, counts)."""
         msg = self._radio_stats(0, _NO_SEAL, 0, 0, 0, 0, 0)
 
@@ -115,19 +118,19 @@ class Serializer:
                 msg.sent, msg.lost, msg.out_of_range = counts.sent, counts.lost, counts.out_of_range
                 msg.dropped_capacity, msg.delivered = counts.dropped_capacity, counts.delivered
                 yield msg
-        return self._each("aita_msgs/msg/RadioStats", fill())
+        return self._each("aita_msgs/msg/RadioStats", fill(), buffer_bytes)
 
     def clock(self, step: int, dt: float) -> bytes:
         """/clock at a step."""
-        return bytes(self.clocks([step], dt)[0])
+        return bytes(self.clocks([step], dt, 0)[0])
 
     def demand_supply(self, step: int, dt: float, demand: np.ndarray, supply: np.ndarray, processed: int) -> bytes:
         """True (or the nest's) demand and supply at a step."""
-        return bytes(self.demand_supplies([(step, demand, supply, processed)], dt)[0])
+        return bytes(self.demand_supplies([(step, demand, supply, processed)], dt, 0)[0])
 
     def radio_stats(self, step: int, counts: RadioCounts) -> bytes:
         """The radio's counters of one step."""
-        return bytes(self.radio_stats_of([(step, counts)])[0])
+        return bytes(self.radio_stats_of([(step, counts)], 0)[0])
 
     def snapshot(self, world: WorldState, dt: float) -> tuple[Any, bytes]:
         """The world's WorldSnapshot now (as :func:`aita_sim.recording.messages.snapshot`
