@@ -90,6 +90,18 @@ def test_bench_prints_json_rows(tmp_path: Path) -> None:
     assert json.loads((tmp_path / "bench.json").read_text())["rows"][0]["robots"] == 40
 
 
+def test_bench_measures_a_variant_and_names_it_and_a_bad_override_is_one_line(tmp_path: Path) -> None:
+    variant = "allocators.daita.gossip=own_status"
+    result = aita("bench", "--json", "--robots", "40", "--allocator", "daita", "--steps", "20", "--set", variant,
+                  "--out", str(tmp_path))
+    assert result.returncode == 0, result.stderr
+    rows = [json.loads(line) for line in result.stdout.splitlines()]
+    assert rows and all(r["set"] == [variant] for r in rows)
+    bad = aita("bench", "--robots", "40", "--allocator", "daita", "--set", "allocators.daita.gossip=loud",
+               "--out", str(tmp_path))
+    assert bad.returncode != 0 and len(bad.stderr.strip().splitlines()) == 1 and "gossip" in bad.stderr
+
+
 def test_a_bag_of_an_older_layout_is_named_and_not_replayed(tmp_path: Path) -> None:
     """Bags say their message layout; replaying an older one would be misread, so bag play
     refuses it by name, while metrics still decode it from its own schemas."""

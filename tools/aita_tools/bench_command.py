@@ -37,20 +37,28 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--steps", type=int, default=None, help="measured steps per case (default: by size)")
     parser.add_argument("--json", action="store_true", help="one JSON object per case on stdout")
     parser.add_argument("--out", default="runs/bench", help="folder for bench.json")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a config value in every case (e.g. allocators.daita.gossip=own_status)")
 
 
-def scaled(robots: int, allocator: str, steps: int) -> list[str]:
-    """Overrides for a swarm of ``robots`` at the default density."""
+def scaled(robots: int, allocator: str, steps: int, overrides: tuple[str, ...] = ()) -> list[str]:
+    """Overrides for a swarm of ``robots`` at the default density (then ``overrides``)."""
     factor = math.sqrt(robots / 40)
     return [f"run.robots={robots}", f"run.allocator={allocator}", f"arena.scale={factor:.6f}",
-            f"arena.resources={int(2000 * robots / 40)}", "run.target_processed=null", f"run.max_steps={steps + 10}"]
+            f"arena.resources={int(2000 * robots / 40)}", "run.target_processed=null", f"run.max_steps={steps + 10}",
+            *overrides]
 
 
-def measure_inproc(robots: int, allocator: str, steps: int) -> dict[str, Any]:
+def _with_overrides(row: dict[str, Any], overrides: tuple[str, ...]) -> dict[str, Any]:
+    """A result row, naming the overrides it was measured with (if any)."""
+    return {**row, "set": list(overrides)} if overrides else row
+
+
+def measure_inproc(robots: int, allocator: str, steps: int, overrides: tuple[str, ...] = ()) -> dict[str, Any]:
     """Steps per second of the in-process engine after a short warm-up."""
     from aita_sim.engine.inproc import Simulation
 
-    exp = load_experiment("default.yaml", scaled(robots, allocator, steps))
+    exp = load_experiment("default.yaml", scaled(robots, allocator, steps, overrides))
     sim = Simulation(exp)
     for _ in range(min(50, steps)):
         sim.step()
@@ -58,12 +66,13 @@ def measure_inproc(robots: int, allocator: str, steps: int) -> dict[str, Any]:
     for _ in range(steps):
         sim.step()
     wall = time.perf_counter() - started
-    return {"engine": "inproc", "robots": robots, "allocator": allocator, "steps": steps,
-            "steps_per_s": round(steps / wall, 1), "robot_steps_per_s": round(steps * robots / wall, 1),
-            "us_per_robot_step": round(1e6 * wall / (steps * robots), 2), "avoidance": exp.world.robot.avoidance}
+    return _with_overrides({"engine": "inproc", "robots": robots, "allocator": allocator, "steps": steps,
+                            "steps_per_s": round(steps / wall, 1), "robot_steps_per_s": round(steps * robots / wall, 1),
+                            "us_per_robot_step": round(1e6 * wall / (steps * robots), 2),
+                            "avoidance": exp.world.robot.avoidance}, overrides)
 
 
-def measure_recorded(robots: int, allocator: str, steps: int) -> dict[str, Any]:
+def measure_recorded(robots: int, allocator: str, steps: int, overrides: tuple[str, ...] = ()) -> dict[str, Any]:
     """Steps per second of the in-process engine writing its bag as a run does (statuses every
     ``record.status_every`` steps), beside the same steps unrecorded: the share recording keeps."""
     import tempfile
@@ -71,8 +80,8 @@ def measure_recorded(robots: int, allocator: str, steps: int) -> dict[str, Any]:
     from aita_sim.engine.inproc import Simulation
     from aita_sim.engine.step_recorder import StepRecorder
 
-    exp = load_experiment("default.yaml", scaled(robots, allocator, steps))
-    unrecorded = measure_inproc(robots, allocator, steps)["steps_per_s"]
+    exp = load_experiment("default.yaml", scaled(robots, allocator, steps, overrides))
+    unrecorded = measure_inproc(robots, allocator, steps, overrides)["steps_per_s"]
     sim = Simulation(exp)
     for _ in range(min(50, steps)):
         sim.step()
@@ -85,9 +94,10 @@ def measure_recorded(robots: int, allocator: str, steps: int) -> dict[str, Any]:
         recorder.flush()
         wall = time.perf_counter() - started
     recorded = steps / wall
-    return {"engine": "inproc", "robots": robots, "allocator": allocator, "steps": steps, "recorded": True,
-            "status_every": exp.record.status_every, "steps_per_s": round(recorded, 1),
-            "unrecorded_steps_per_s": unrecorded, "recorded_share": round(recorded / unrecorded, 3)}
+    row = {"engine": "inproc", "robots": robots, "allocator": allocator, "steps": steps, "recorded": True,
+           "status_every": exp.record.status_every, "steps_per_s": round(recorded, 1),
+           "unrecorded_steps_per_s": unrecorded, "recorded_share": round(recorded / unrecorded, 3)}
+    return _with_overrides(row, overrides)
 
 
 def bench_ros(args: Any) -> list[dict[str, Any]]:
@@ -101,7 +111,8 @@ def bench_ros(args: Any) -> list[dict[str, Any]]:
     rows = []
     for robots in sizes:
         steps = args.steps or 300
-        exp = load_experiment("default.yaml", ["run.target_processed=null"], allocator=args.allocator or "daita",
+        exp = load_experiment("default.yaml", ["run.target_processed=null", *args.set],
+                              allocator=args.allocator or "daita",
                               robots=robots, steps=steps)
         with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp:
             out = Path(tmp) / "run"
@@ -111,6 +122,7 @@ def bench_ros(args: Any) -> list[dict[str, Any]]:
         row = {"engine": "ros", "robots": robots, "allocator": exp.run.allocator, "steps": steps,
                "steps_per_s": round(steps / wall, 1), "robot_steps_per_s": round(steps * robots / wall, 1),
                "startup_s": round(timings.get("startup_s", float("nan")), 2)}
+        row = _with_overrides(row, tuple(args.set))
         rows.append(row)
         print(json.dumps(row) if args.json else
               f"    ros {robots:>6} {row['allocator']:>9} {row['steps_per_s']:>10.1f} steps/s "
@@ -134,10 +146,12 @@ def main(args: argparse.Namespace) -> int:
         if args.allocator:
             cases = [c for c in cases if c[1] == args.allocator] or [(c[0], args.allocator) for c in cases]
         cases = list(dict.fromkeys(cases))  # one row per case, in order
+        overrides = tuple(args.set)
+        load_experiment("default.yaml", list(overrides))  # a bad override: one line, before any case
         rows = []
         for robots, allocator in cases:
             steps = args.steps or (2000 if robots <= 100 else 400 if robots <= 1000 else 60)
-            rows.append(measure_inproc(robots, allocator, steps))
+            rows.append(measure_inproc(robots, allocator, steps, overrides))
             row = rows[-1]
             if args.json:
                 print(json.dumps(row), flush=True)
@@ -148,7 +162,7 @@ def main(args: argparse.Namespace) -> int:
                       flush=True)
         if (40, "daita") in cases:
             # What recording costs, on the README's main job (experiment 1, DAITA, 40 robots).
-            row = measure_recorded(40, "daita", args.steps or 2000)
+            row = measure_recorded(40, "daita", args.steps or 2000, overrides)
             rows.append(row)
             print(json.dumps(row) if args.json else
                   f"{'inproc':>7} {40:>6} {'daita':>9} {row['steps_per_s']:>10.1f} steps/s recorded "
