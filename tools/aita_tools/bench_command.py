@@ -74,29 +74,40 @@ def measure_inproc(robots: int, allocator: str, steps: int, overrides: tuple[str
 
 def measure_recorded(robots: int, allocator: str, steps: int, overrides: tuple[str, ...] = ()) -> dict[str, Any]:
     """Steps per second of the in-process engine writing its bag as a run does (statuses every
-    ``record.status_every`` steps), beside the same steps unrecorded: the share recording keeps."""
+    ``record.status_every`` steps), beside the same steps unrecorded: the share recording keeps.
+
+    The two runs (same config and seed) advance in turns, ``record.batch_steps`` steps at a
+    time, so that the host's speed, which drifts on a shared machine, is the same for both."""
     import tempfile
 
     from aita_sim.engine.inproc import Simulation
     from aita_sim.engine.step_recorder import StepRecorder
 
     exp = load_experiment("default.yaml", scaled(robots, allocator, steps, overrides))
-    unrecorded = measure_inproc(robots, allocator, steps, overrides)["steps_per_s"]
-    sim = Simulation(exp)
+    plain, recorded_sim = Simulation(exp), Simulation(exp)
     for _ in range(min(50, steps)):
-        sim.step()
+        plain.step()
+        recorded_sim.step()
+    block = max(1, exp.record.batch_steps)
+    plain_wall = recorded_wall = 0.0
     with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp, StepRecorder(Path(tmp) / "bag", exp) as recorder:
-        started = time.perf_counter()
-        for _ in range(steps):
-            sim.step(recorder)
-        # The batched steps' last writes count; closing the bag does not (a fixed ~0.2 s, its
-        # metadata, whatever the run's length).
-        recorder.flush()
-        wall = time.perf_counter() - started
-    recorded = steps / wall
+        for done in range(0, steps, block):
+            turn = min(block, steps - done)
+            started = time.perf_counter()
+            for _ in range(turn):
+                plain.step()
+            plain_wall += time.perf_counter() - started
+            started = time.perf_counter()
+            for _ in range(turn):
+                recorded_sim.step(recorder)
+            # The batch's writes count; closing the bag does not (a fixed ~0.2 s, its
+            # metadata, whatever the run's length).
+            recorder.flush()
+            recorded_wall += time.perf_counter() - started
+    recorded, unrecorded = steps / recorded_wall, steps / plain_wall
     row = {"engine": "inproc", "robots": robots, "allocator": allocator, "steps": steps, "recorded": True,
            "status_every": exp.record.status_every, "steps_per_s": round(recorded, 1),
-           "unrecorded_steps_per_s": unrecorded, "recorded_share": round(recorded / unrecorded, 3)}
+           "unrecorded_steps_per_s": round(unrecorded, 1), "recorded_share": round(recorded / unrecorded, 3)}
     return _with_overrides(row, overrides)
 
 

@@ -3,6 +3,7 @@ snapshots serialised by :mod:`aita_sim.recording.cdr`, the viewers' topics throu
 message classes."""
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 from typing import Any
 
@@ -69,6 +70,10 @@ class StepRecorder:
         demand_supply = iter(cdr.demand_supplies(of_kind[_STEP], dt))
         nest = iter(cdr.demand_supplies(of_kind[_NEST], dt))
         radio = iter(cdr.radio_stats_of(of_kind[_RADIO]))
+        # All the batch's statuses in one pass, each row with its own step.
+        tables = [values[1] for values in of_kind[_STATUSES]]
+        statuses = iter(cdr.statuses(status_rows.concat(tables), np.repeat(
+            [values[0] for values in of_kind[_STATUSES]], [len(t) for t in tables]).astype(np.int64)))
         records: list[tuple[str, int, bytes | memoryview]] = []
         for kind, values in pending:
             stamp = messages.stamp_ns(values[0], dt)
@@ -79,7 +84,7 @@ class StepRecorder:
                 records.append((topics.RADIO_STATS, stamp, next(radio)))
             elif kind == _STATUSES:
                 records.extend((topics.status_topic(robot), stamp, data)
-                               for robot, data in cdr.statuses(values[1], values[0]))
+                               for robot, data in itertools.islice(statuses, len(values[1])))
             elif kind == _NEST:
                 records.append((topics.NEST_VIEW, stamp, next(nest)))
             else:

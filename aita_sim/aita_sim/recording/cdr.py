@@ -1,17 +1,18 @@
-"""The bag's per-step messages serialised straight from arrays, by rosbags' CDR serializer
-from the bag's own type definitions (:func:`aita_sim.recording.bag.typestore`).
+"""The bag's per-step messages serialised straight from arrays, in the CDR layout of the bag's
+own type definitions (:func:`aita_sim.recording.bag.typestore`).
 
 Both recorders write these: /clock and demand/supply every step, the radio's counts, and
-each robot's RobotStatus at the status decimation; the in-process recorder its snapshots too
-(rclpy took ~0.8 ms a snapshot, these ~40 us). Going through rclpy's message classes
-cost 20-50 us a small message and ~140 us a status (the generated setters and the C
-conversion); the typestore's dataclasses take numpy arrays as they are. Seals are zero, as
-the ROS recorder writes them. The live node set still publishes rclpy messages
-(:mod:`aita_sim.recording.messages`); a test checks that both spell the same messages.
+each robot's RobotStatus at the status decimation; the in-process recorder its snapshots too.
+Many messages of a type go at once through :mod:`aita_sim.recording.cdr_columns` (a status
+~1-5 us, against ~30 us through rosbags' per-message serializer and ~140 us through rclpy's
+message classes); the snapshot, one every few dozen steps, through rosbags' serializer
+(~40 us, rclpy took ~0.8 ms). Seals are zero, as the ROS recorder writes them. The live node
+set still publishes rclpy messages (:mod:`aita_sim.recording.messages`); a test checks that
+both spell the same messages.
 """
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Sequence
 from functools import lru_cache
 from typing import Any
 
@@ -20,6 +21,7 @@ import numpy as np
 from aita_allocators.ros.status_rows import StatusTable
 from aita_sim.radio import RadioCounts
 from aita_sim.recording.bag import typestore
+from aita_sim.recording.cdr_columns import ColumnSerializer
 from aita_sim.recording.messages import stamp_ns
 from aita_sim.world.model import WorldState
 
@@ -31,106 +33,62 @@ def _store() -> Any:
     return typestore()
 
 
-# CDR's encapsulation header, little endian (rosbags writes [0, 1] and two zero option bytes).
-_HEADER = b"\x00\x01\x00\x00"
-_BUFFER_BYTES = 1 << 16
-
-
 class Serializer:
-    """CDR bytes of the recorded message types (one typestore and its generated code, made once).
+    """CDR bytes of the recorded message types (one typestore, made once).
 
-    The batched methods run rosbags' generated serializer of each message type on one reused
-    message object per type, into shared buffers: the bytes :meth:`rosbags.typesys.store.Typestore.
-    serialize_cdr` makes (a test compares), without a new dataclass, a buffer, a size pass and
-    a copy per message, which cost as much again as the serializer itself."""
+    The per-step messages and the statuses are written many at a time from arrays by
+    :class:`aita_sim.recording.cdr_columns.ColumnSerializer` (the bytes rosbags'
+    ``serialize_cdr`` makes, a test compares), the snapshot by rosbags itself."""
 
     def __init__(self) -> None:
         store = _store()
         self._store = store
         types = store.types
         self._time = types["builtin_interfaces/msg/Time"]
-        self._clock = types["rosgraph_msgs/msg/Clock"]
-        self._demand_supply = types["aita_msgs/msg/DemandSupply"]
-        self._radio_stats = types["aita_msgs/msg/RadioStats"]
-        self._status = types["aita_msgs/msg/RobotStatus"]
-        self._pose = types["geometry_msgs/msg/Pose2D"]
         self._snapshot = types["aita_msgs/msg/WorldSnapshot"]
+        self._clock = ColumnSerializer(store, "rosgraph_msgs/msg/Clock")
+        self._demand_supply = ColumnSerializer(store, "aita_msgs/msg/DemandSupply")
+        self._radio_stats = ColumnSerializer(store, "aita_msgs/msg/RadioStats")
+        self._status = ColumnSerializer(store, "aita_msgs/msg/RobotStatus")
 
-    def _each(self, typename: str, messages: Iterable[Any], buffer_bytes: int = _BUFFER_BYTES) -> list[memoryview]:
-        """Every message (a reused object may come again, changed) as its CDR bytes, views of
-        buffers of at least ``buffer_bytes`` shared by many messages (0: one message, a buffer
-        of its own size)."""
-        store = self._store
-        msgdef = store.get_msgdef(typename)
-        getsize, serialize = msgdef.getsize_cdr, msgdef.serialize_cdr_le
-        out = []
-        buffer, pos, capacity = memoryview(bytearray(0)), 4, 0
-        for msg in messages:
-            size = 4 + getsize(0, msg, store)
-            # Each message starts 4 bytes before a multiple of 8, so its body (after the
-            # header) is aligned in the buffer as rosbags aligns it from the body's own start.
-            start = (pos + 4 + 7) & -8
-            if start - 4 + size > capacity:
-                capacity = max(buffer_bytes, size + 8)
-                buffer, start = memoryview(bytearray(capacity)), 8
-            buffer[start - 4:start] = _HEADER
-            end = serialize(buffer, start, msg, store)
-            if end - start + 4 != size:
-                raise AssertionError(f"{typename}: serialised {end - start + 4} bytes, sized {size}")
-            out.append(buffer[start - 4:end])
-            pos = end
-        return out
-
-    def clocks(self, steps: Sequence[int], dt: float, buffer_bytes: int = _BUFFER_BYTES) -> list[memoryview]:
+    def clocks(self, steps: Sequence[int], dt: float) -> list[memoryview]:
         """/clock at each step."""
-        time = self._time(sec=0, nanosec=0)
-        msg = self._clock(clock=time)
+        sec, nanosec = _stamps(steps, dt)
+        return self._clock.serialize(len(steps), {"clock.sec": sec, "clock.nanosec": nanosec})
 
-        def fill() -> Iterator[Any]:
-            for step in steps:
-                time.sec, time.nanosec = divmod(stamp_ns(step, dt), 1_000_000_000)
-                yield msg
-        return self._each("rosgraph_msgs/msg/Clock", fill(), buffer_bytes)
-
-    def demand_supplies(self, rows: Sequence[tuple[int, np.ndarray, np.ndarray, int]], dt: float,
-                        buffer_bytes: int = _BUFFER_BYTES) -> list[memoryview]:
+    def demand_supplies(self, rows: Sequence[tuple[int, np.ndarray, np.ndarray, int]], dt: float) -> list[memoryview]:
         """True (or the nest's) demand and supply, each row (step, demand, supply, processed)."""
-        time = self._time(sec=0, nanosec=0)
-        msg = self._demand_supply(0, _NO_SEAL, time, None, None, 0)
+        if not rows:
+            return []
+        steps = [row[0] for row in rows]
+        sec, nanosec = _stamps(steps, dt)
+        return self._demand_supply.serialize(len(rows), {
+            "step": steps, "seal": _NO_SEAL, "stamp.sec": sec, "stamp.nanosec": nanosec,
+            "demand": np.array([row[1] for row in rows], np.float64).reshape(len(rows), -1),
+            "supply": np.array([row[2] for row in rows]).reshape(len(rows), -1),
+            "processed": [int(row[3]) for row in rows]})
 
-        def fill() -> Iterator[Any]:
-            for step, demand, supply, processed in rows:
-                msg.step = step
-                time.sec, time.nanosec = divmod(stamp_ns(step, dt), 1_000_000_000)
-                msg.demand, msg.supply = np.asarray(demand, np.float64), np.asarray(supply, np.uint16)
-                msg.processed = int(processed)
-                yield msg
-        return self._each("aita_msgs/msg/DemandSupply", fill(), buffer_bytes)
-
-    def radio_stats_of(self, rows: Sequence[tuple[int, RadioCounts]],
-                       buffer_bytes: int = _BUFFER_BYTES) -> list[memoryview]:
+    def radio_stats_of(self, rows: Sequence[tuple[int, RadioCounts]]) -> list[memoryview]:
         """The radio's counters, each row (step, counts)."""
-        msg = self._radio_stats(0, _NO_SEAL, 0, 0, 0, 0, 0)
-
-        def fill() -> Iterator[Any]:
-            for step, counts in rows:
-                msg.step = step
-                msg.sent, msg.lost, msg.out_of_range = counts.sent, counts.lost, counts.out_of_range
-                msg.dropped_capacity, msg.delivered = counts.dropped_capacity, counts.delivered
-                yield msg
-        return self._each("aita_msgs/msg/RadioStats", fill(), buffer_bytes)
+        if not rows:
+            return []
+        counts = np.array([(step, c.sent, c.lost, c.out_of_range, c.dropped_capacity, c.delivered)
+                           for step, c in rows], np.int64)
+        return self._radio_stats.serialize(len(rows), {
+            "step": counts[:, 0], "seal": _NO_SEAL, "sent": counts[:, 1], "lost": counts[:, 2],
+            "out_of_range": counts[:, 3], "dropped_capacity": counts[:, 4], "delivered": counts[:, 5]})
 
     def clock(self, step: int, dt: float) -> bytes:
         """/clock at a step."""
-        return bytes(self.clocks([step], dt, 0)[0])
+        return bytes(self.clocks([step], dt)[0])
 
     def demand_supply(self, step: int, dt: float, demand: np.ndarray, supply: np.ndarray, processed: int) -> bytes:
         """True (or the nest's) demand and supply at a step."""
-        return bytes(self.demand_supplies([(step, demand, supply, processed)], dt, 0)[0])
+        return bytes(self.demand_supplies([(step, demand, supply, processed)], dt)[0])
 
     def radio_stats(self, step: int, counts: RadioCounts) -> bytes:
         """The radio's counters of one step."""
-        return bytes(self.radio_stats_of([(step, counts)], 0)[0])
+        return bytes(self.radio_stats_of([(step, counts)])[0])
 
     def snapshot(self, world: WorldState, dt: float) -> tuple[Any, bytes]:
         """The world's WorldSnapshot now (as :func:`aita_sim.recording.messages.snapshot`
@@ -147,32 +105,24 @@ class Serializer:
             resource_y=world.res_pos[:, 1].astype(np.float32), resource_stage=world.res_stage.astype(np.uint8))
         return msg, bytes(self._store.serialize_cdr(msg, "aita_msgs/msg/WorldSnapshot"))
 
-    def statuses(self, rows: StatusTable, step: int) -> list[tuple[int, memoryview]]:
-        """Every row as its robot's RobotStatus of ``step``: (robot, CDR bytes)."""
-        offsets = rows.offsets.tolist()
-        ids, live, task, state = (rows.robot_id.tolist(), rows.live.tolist(), rows.task.tolist(),
-                                  rows.state.tolist())
-        go_home, carrying, pose = rows.go_home.tolist(), rows.carrying.tolist(), rows.pose.tolist()
-        work = rows.work_done.astype(np.uint32)
-        belief = rows.demand_belief.astype(np.float64)
-        data = rows.allocator_data.astype(np.float64)
-        known_ids = rows.known_ids.astype(np.uint16)
-        known_tasks = rows.known_tasks.astype(np.int8)
-        known_states = rows.known_states.astype(np.uint8)
-        known_work = rows.known_work.astype(np.uint32).reshape(-1)
-        known_heard = rows.known_heard_step.astype(np.uint32)
-        where = self._pose(x=0.0, y=0.0, theta=0.0)
-        msg = self._status(step, 0, False, 0, 0, False, where, False, None, None, None, None, None, None, None, None)
+    def statuses(self, rows: StatusTable, step: int | np.ndarray) -> list[tuple[int, memoryview]]:
+        """Every row as its robot's RobotStatus of ``step`` (one for all, or each row's):
+        (robot, CDR bytes)."""
+        n = len(rows)
+        count = rows.known_count
+        written = self._status.serialize(n, {
+            "step": step, "robot_id": rows.robot_id, "live": rows.live, "task": rows.task, "state": rows.state,
+            "go_home": rows.go_home, "pose.x": rows.pose[:, 0], "pose.y": rows.pose[:, 1],
+            "pose.theta": rows.pose[:, 2], "carrying": rows.carrying, "work_done": rows.work_done,
+            "demand_belief": rows.demand_belief, "allocator_data": rows.allocator_data,
+            "known_ids": rows.known_ids, "known_tasks": rows.known_tasks, "known_states": rows.known_states,
+            "known_work": rows.known_work, "known_heard_step": rows.known_heard_step},
+            {"known_ids": count, "known_tasks": count, "known_states": count, "known_work": 3 * count,
+             "known_heard_step": count})
+        return list(zip(rows.robot_id.tolist(), written))
 
-        def fill() -> Iterator[Any]:
-            for row in range(len(ids)):
-                lo, hi = offsets[row], offsets[row + 1]
-                where.x, where.y, where.theta = pose[row]
-                msg.robot_id, msg.live, msg.task, msg.state = ids[row], live[row], task[row], state[row]
-                msg.go_home, msg.carrying = go_home[row], carrying[row]
-                msg.work_done, msg.demand_belief, msg.allocator_data = work[row], belief[row], data[row]
-                msg.known_ids, msg.known_tasks = known_ids[lo:hi], known_tasks[lo:hi]
-                msg.known_states = known_states[lo:hi]
-                msg.known_work, msg.known_heard_step = known_work[3 * lo:3 * hi], known_heard[lo:hi]
-                yield msg
-        return list(zip(ids, self._each("aita_msgs/msg/RobotStatus", fill())))
+
+def _stamps(steps: Sequence[int], dt: float) -> tuple[list[int], list[int]]:
+    """The stamps' seconds and nanoseconds of steps."""
+    pairs = [divmod(stamp_ns(step, dt), 1_000_000_000) for step in steps]
+    return [sec for sec, _ in pairs], [nanosec for _, nanosec in pairs]

@@ -70,8 +70,8 @@ def test_a_row_is_the_robots_own_status(status_batch) -> None:
 
 
 def test_the_batched_messages_are_what_rosbags_serialises_one_by_one(status_batch) -> None:
-    """Reused message objects and shared buffers change nothing: each message is the bytes of
-    rosbags' own ``serialize_cdr`` of a message made for it, across buffer boundaries too."""
+    """Written many at once from arrays, each message is the bytes of rosbags' own
+    ``serialize_cdr`` of a message made for it."""
     from aita_sim.recording.cdr import _store
 
     store, cdr = _store(), Serializer()
@@ -82,7 +82,7 @@ def test_the_batched_messages_are_what_rosbags_serialises_one_by_one(status_batc
         sec, nanosec = divmod(messages.stamp_ns(step, 0.1), 10**9)
         return types["builtin_interfaces/msg/Time"](sec=sec, nanosec=nanosec)
 
-    steps = list(range(0, 70_000, 7))  # 10,000 clocks: two 64 KiB buffers
+    steps = list(range(0, 70_000, 7))  # 10,000 clocks
     for step, data in zip(steps, cdr.clocks(steps, 0.1)):
         clock = types["rosgraph_msgs/msg/Clock"](clock=stamp(step))
         assert data == store.serialize_cdr(clock, "rosgraph_msgs/msg/Clock")
@@ -96,7 +96,7 @@ def test_the_batched_messages_are_what_rosbags_serialises_one_by_one(status_batc
         msg = types["aita_msgs/msg/RadioStats"](step, seal, c.sent, c.lost, c.out_of_range, c.dropped_capacity,
                                                 c.delivered)
         assert data == store.serialize_cdr(msg, "aita_msgs/msg/RadioStats")
-    _, _, _, rows = status_batch(5, 120, 2, roster=400)  # ~2 KiB a status: buffers fill
+    _, _, _, rows = status_batch(5, 120, 2, roster=400)  # ~2 KiB a status
     written = cdr.statuses(rows, 91)
     assert len(written) == 120
     for row, (robot, data) in enumerate(written):
