@@ -2,8 +2,8 @@
 # the world starts (and, after a nest outage, goes on) only on a sealed announcement of a new
 # nest process.
 
-# Simulation step the nest last saw (0 before the first).
-uint32 step
+# The step the nest waits to hear next: the last one it heard plus one (0 before it heard any).
+uint32 next_step
 # The run's seal (see WorldSensing).
 uint8[32] seal
 # The announcing nest process's PID (a respawned nest announces a new one).

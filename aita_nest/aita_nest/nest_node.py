@@ -26,6 +26,7 @@ from aita_allocators.ros.seal import Opener, Sealer, load_run_key
 from aita_allocators.ros.validate import Rejections, report_problem
 from aita_msgs.msg import DemandSupply, NestReady, RadioStats, WorldSensing
 from aita_msgs.srv import Report
+from aita_sim import warm_up
 from aita_sim.nest import exchange
 from aita_sim.radio import Medium
 from aita_sim.recording import messages
@@ -45,6 +46,9 @@ class NestNode(Node):
         self.information_centre = create_information_centre(exp.run.allocator, exp.allocator_params, context) \
             if uses_nest(exp.run.allocator) else None
         self.medium = Medium(exp.radio, rng)
+        # Compiled before the nest can announce itself: a reply later than ros.report_timeout_s
+        # counts as lost, and a first report that compiles could take that long.
+        warm_up.nest(exp)
         self.key = load_run_key(config_file)
         self.rejected = Rejections(self.get_logger())
         self.stats_pub = SealedPublisher(self, RadioStats, graph.RADIO_STATS, qos.COUNTERS, self.key)
@@ -81,7 +85,7 @@ class NestNode(Node):
             self.create_timer(1.0, self._announce)
 
     def _announce(self) -> None:
-        self.ready_pub.publish(NestReady(step=max(self.viewed_step, 0), pid=os.getpid()))
+        self.ready_pub.publish(NestReady(next_step=self.viewed_step + 1, pid=os.getpid()))
 
     def _on_step(self, msg: WorldSensing) -> None:
         step = int(msg.step)
@@ -90,8 +94,9 @@ class NestNode(Node):
         first = self.viewed_step < 0
         self.viewed_step = step
         if first and self._timer.is_canceled():
-            # A respawned nest tells the world it hears its steps (the world resends its last
-            # one until then): a match count alone may still hold the dead nest's reader.
+            # The nest tells the world it hears its steps (the world resends its last one until
+            # then): its reader is volatile and may have matched after the first step went out,
+            # and a respawned nest's match count may still hold the dead nest's reader.
             self._announce()
         reachable = self.exp.world.faults.nest_reachable(step)
         if self.information_centre is not None and reachable and step % self.exp.record.status_every == 0:

@@ -27,7 +27,7 @@ import numpy as np
 import yaml
 from rclpy.node import Node
 
-from aita_allocators import graph
+from aita_allocators import graph, warm_up
 from aita_allocators.algorithms import create, uses_nest
 from aita_allocators.core.interface import Context, Decision, Inbox, Packets
 from aita_allocators.core.random import CounterRandom
@@ -210,6 +210,10 @@ class RobotGroup:
         self.status_pub: Any = None
         self.talks = host.talks
         self.rejected = Rejections(host.get_logger())
+        # The kernels compiled before the group can announce itself: the lock step times a
+        # robot's steps, and a first step that compiles could take longer than it allows.
+        warm_up.allocator(exp.run.allocator, exp.allocator_params, host.allocator.context)
+        rows_problem(status_rows.empty(), self.roster, 0)
         subscribe_sealed(host, WorldSensing, graph.SENSING, self._on_sensing, qos.LOCKSTEP, key, self.rejected)
         if self.talks:
             subscribe_sealed(host, RadioDelivery, graph.DELIVERY, self._on_delivery, qos.LOCKSTEP, key, self.rejected)

@@ -27,6 +27,7 @@ from aita_allocators.ros.seal import load_run_key
 from aita_allocators.ros.status_rows import MalformedRows, StatusTable
 from aita_allocators.ros.validate import Rejections, rows_problem, sensing_problem
 from aita_msgs.msg import RadioDelivery, RadioReady, RadioStats, RobotStatuses, WorldSensing
+from aita_sim import warm_up
 from aita_sim.radio import Medium
 from aita_sim.recording import messages
 from aita_sim.ros.layout import robot_processes
@@ -42,6 +43,9 @@ class RadioNode(Node):
         self.exp = exp
         self.n = exp.run.robots
         self.medium = Medium(exp.radio, CounterRandom(exp.run.seed))
+        # Compiled before the radio can announce itself (the lock step times every step).
+        warm_up.radio(exp)
+        rows_problem(status_rows.empty(), self.n, 0)
         self.steps: dict[int, WorldSensing] = {}
         # Per step: the live robots' rows heard so far, and who they are.
         self.statuses: dict[int, list[StatusTable]] = {}

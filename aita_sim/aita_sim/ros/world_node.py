@@ -16,7 +16,8 @@ until the launcher acknowledges on stdin (the nest process is dead); at ``up`` i
 the acknowledgement (respawned) and then for the new nest's /nest/ready, so the outage
 covers exactly the scheduled steps. The viewers' topics are built in :mod:`aita_sim.ros.viewers`.
 The first step goes out once every robot process, the radio, the nest (CAITA) and the
-recorder have announced themselves on their sealed ``*/ready`` topics.
+recorder have announced themselves on their sealed ``*/ready`` topics; under CAITA the
+second waits until the nest says it heard the first.
 Everything it sends on aita_msgs topics is sealed with the run's key and it hears only sealed
 statuses and announcements (:mod:`aita_allocators.ros.pinning`).
 """
@@ -104,10 +105,11 @@ class WorldNode(Node):
         # The nest outage: which nest instance (its PID) is up, and what the step waits for.
         self.faults = exp.world.faults
         self.nest_pid: int | None = None
-        self.nest_heard = 0  # the newest step the announcing nest says it heard
+        self.nest_next = 0  # the step the announcing nest says it waits to hear next
         self.last_sensing: WorldSensing | None = None
         self.old_nest_pid: int | None = None
-        self.holding: str | None = None  # "down" | "up" | "respawned" while a transition runs
+        # "down" | "up" | "respawned" while a nest transition runs; "nest" until the nest hears the step
+        self.holding: str | None = None
         self.control: queue.Queue[str] = queue.Queue()
         if self.uses_nest or self.faults.nest_down_at is not None:
             subscribe_sealed(self, NestReady, graph.NEST_READY, self._on_nest_ready, qos.LATCHED_READER, key,
@@ -163,7 +165,7 @@ class WorldNode(Node):
 
     def _on_nest_ready(self, msg: NestReady) -> None:
         self.nest_pid = int(msg.pid)
-        self.nest_heard = int(msg.step)
+        self.nest_next = int(msg.next_step)
 
     def _hold(self) -> bool:
         """True while a nest outage's transition is still in progress."""
@@ -176,10 +178,13 @@ class WorldNode(Node):
         if self.holding == "respawned":
             if self.nest_pid is None or self.nest_pid == self.old_nest_pid or not self._graph_ready():
                 return True
-            if self.nest_heard < self.world.state.step - 1 and self.last_sensing is not None:
-                # The new nest must hear the world's steps before the next one goes out: the
-                # match count may still hold the dead nest's reader, so ask with the last step
-                # (robots and radio have done it; the nest only learns the step).
+            self.holding = "nest"
+        if self.holding == "nest":
+            if self.nest_next < self.world.state.step and self.last_sensing is not None:
+                # The nest must hear the world's steps before the next one goes out: its reader
+                # may have matched after the last step went out (or, respawned, the match count
+                # may still hold the dead nest's reader), so ask with the last step (robots and
+                # radio have done it; the nest only learns the step).
                 self.sensing_pub.publish(self.last_sensing)
                 return True
             self.holding = None
@@ -302,6 +307,10 @@ class WorldNode(Node):
             self._tell(control.RobotsFailed(step=self.world.state.step - 1, robots=tuple(int(i) for i in broken)))
         if self._done():
             self._finish()
+        elif self.uses_nest and self.world.state.step == 1 and self.nest_next < 1:
+            # The nest's reader is volatile (a respawned nest must not replay its predecessor's
+            # steps): the first step may have gone out before it matched. Held until it says so.
+            self.holding = "nest"
         else:
             self._publish_step()
 
