@@ -3,7 +3,7 @@
 # nest process.
 
 # The step the nest waits to hear next: the last one it heard plus one (0 before it heard any).
-uint32 next_step
+uint32 step
 # The run's seal (see WorldSensing).
 uint8[32] seal
 # The announcing nest process's PID (a respawned nest announces a new one).

@@ -85,7 +85,7 @@ class NestNode(Node):
             self.create_timer(1.0, self._announce)
 
     def _announce(self) -> None:
-        self.ready_pub.publish(NestReady(next_step=self.viewed_step + 1, pid=os.getpid()))
+        self.ready_pub.publish(NestReady(step=self.viewed_step + 1, pid=os.getpid()))
 
     def _on_step(self, msg: WorldSensing) -> None:
         step = int(msg.step)

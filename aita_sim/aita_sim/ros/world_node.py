@@ -165,7 +165,7 @@ class WorldNode(Node):
 
     def _on_nest_ready(self, msg: NestReady) -> None:
         self.nest_pid = int(msg.pid)
-        self.nest_next = int(msg.next_step)
+        self.nest_next = int(msg.step)
 
     def _hold(self) -> bool:
         """True while a nest outage's transition is still in progress."""
