@@ -91,8 +91,7 @@ class ColumnSerializer:
         for leaf in self.leaves:
             if leaf.sequence:
                 break
-            align = min(leaf.dtype.itemsize, 8)
-            pos = (pos + align - 1) & -align
+            pos = _aligned(pos, leaf.dtype.itemsize)
             offsets.append(pos)
             pos += leaf.count * leaf.dtype.itemsize
         self._fixed = self.leaves[:len(offsets)]
@@ -122,16 +121,16 @@ class ColumnSerializer:
             size = leaf.dtype.itemsize
             if leaf.sequence:
                 count = np.asarray(lengths[leaf.name], np.int64).reshape(n)
-                pos = (pos + 3) & -4
+                pos = _aligned(pos, 4)
                 at_length = pos
                 pos = pos + 4
                 if size > 1:
                     # rosbags aligns a sequence's elements only when there are any.
-                    pos = np.where(count > 0, (pos + size - 1) & -size, pos)
+                    pos = np.where(count > 0, _aligned(pos, size), pos)
                 placed.append((leaf, at_length, pos, count))
                 pos = pos + count * size
             else:
-                pos = (pos + min(size, 8) - 1) & -min(size, 8)
+                pos = _aligned(pos, size)
                 placed.append((leaf, None, pos, None))
                 pos = pos + leaf.count * size
         # Each message's body starts on a multiple of 8 in the buffer, so that every element
@@ -160,6 +159,12 @@ class ColumnSerializer:
         view = memoryview(buffer)  # type: ignore[arg-type]
         begin, end = start[:-1].tolist(), (start[:-1] + sizes).tolist()
         return [view[begin[i]:end[i]] for i in range(n)]
+
+def _aligned(pos: Any, size: int) -> Any:
+    """``pos`` (a number or an array) rounded up to where CDR puts an element of ``size`` bytes."""
+    align = min(size, 8)
+    return (pos + align - 1) & -align
+
 
 def _scatter(buffer: np.ndarray, at: Any, block: np.ndarray) -> None:
     """Row ``i`` of ``block`` into ``buffer`` from ``at[i]`` (elements of the buffer's type)."""

@@ -18,16 +18,14 @@ TYPES = ["rosgraph_msgs/msg/Clock", "aita_msgs/msg/DemandSupply", "aita_msgs/msg
          "aita_msgs/msg/RobotStatus", "aita_msgs/msg/StatusRows", "aita_msgs/msg/WorldSnapshot"]
 
 
-def _random(leaf: Leaf, size: int, rng: np.random.Generator) -> np.ndarray:
-    """``size`` random values of a leaf's type, its whole range."""
+def _random(leaf: Leaf, size: int, rng: np.random.Generator, boolean: bool) -> np.ndarray:
+    """``size`` random values of a leaf's type, its whole range (a bool's: 0 and 1, as rosbags
+    packs them)."""
     if leaf.dtype.kind == "f":
         return rng.standard_normal(size).astype(leaf.dtype) * 1e3
     info = np.iinfo(leaf.dtype)
-    high = 2 if leaf.name in _BOOLS else int(info.max) + 1
+    high = 2 if boolean else int(info.max) + 1
     return rng.integers(int(info.min) if high > 2 else 0, high, size, dtype=np.int64).astype(leaf.dtype)
-
-
-_BOOLS: set[str] = set()
 
 
 def _message(store: Any, typename: str, values: dict[str, Any], prefix: str = "") -> Any:
@@ -49,22 +47,17 @@ def _message(store: Any, typename: str, values: dict[str, Any], prefix: str = ""
 
 @pytest.fixture(scope="module")
 def store() -> Any:
-    s = _store()
-    for typename in TYPES:  # which leaves are bools (0/1 only, as rosbags packs them)
-        for name, (kind, detail) in _flat_fields(s, typename):
-            base = detail[0] if kind == 1 else detail[0][1][0]
-            if base == "bool":
-                _BOOLS.add(name)
-    return s
+    return _store()
 
 
-def _flat_fields(store: Any, typename: str, prefix: str = "") -> list[tuple[str, Any]]:
-    out = []
+def _bools(store: Any, typename: str, prefix: str = "") -> set[str]:
+    """The leaves of a type that are bools (or arrays and sequences of them)."""
+    out = set()
     for name, (kind, detail) in store.fielddefs[typename][1]:
         if kind == 2:
-            out.extend(_flat_fields(store, detail, prefix + name + "."))
-        else:
-            out.append((prefix + name, (kind, detail)))
+            out |= _bools(store, detail, prefix + name + ".")
+        elif (detail[0] if kind == 1 else detail[0][1][0]) == "bool":
+            out.add(prefix + name)
     return out
 
 
@@ -74,15 +67,16 @@ def _flat_fields(store: Any, typename: str, prefix: str = "") -> list[tuple[str,
 def test_each_message_is_rosbags_bytes(store: Any, typename: str, n: int, seed: int, longest: int) -> None:
     rng = np.random.default_rng(seed)
     layout = ColumnSerializer(store, typename)
+    bools = _bools(store, typename)
     columns: dict[str, np.ndarray] = {}
     lengths: dict[str, np.ndarray] = {}
     for leaf in layout.leaves:
         if leaf.sequence:
             lengths[leaf.name] = rng.integers(0, longest + 1, n)
-            columns[leaf.name] = _random(leaf, int(lengths[leaf.name].sum()), rng)
+            columns[leaf.name] = _random(leaf, int(lengths[leaf.name].sum()), rng, leaf.name in bools)
         else:
-            columns[leaf.name] = _random(leaf, n * leaf.count, rng).reshape(n, leaf.count).squeeze(1) \
-                if leaf.count == 1 else _random(leaf, n * leaf.count, rng).reshape(n, leaf.count)
+            values = _random(leaf, n * leaf.count, rng, leaf.name in bools).reshape(n, leaf.count)
+            columns[leaf.name] = values.squeeze(1) if leaf.count == 1 else values
     written = layout.serialize(n, columns, lengths)
     assert len(written) == n
     starts = {name: np.concatenate([[0], np.cumsum(count)]) for name, count in lengths.items()}
