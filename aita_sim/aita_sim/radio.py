@@ -15,7 +15,7 @@ import numba as nb
 import numpy as np
 
 from aita_allocators.core.interface import Inbox, Packets
-from aita_allocators.core.random import CounterRandom, Stream, uniform_at
+from aita_allocators.core.random import CounterRandom, Stream, other_key, robot_key, stream_key, uniform_of
 from aita_allocators.core.typed_config import require, sub
 
 _LOSS, _CAPACITY = int(Stream.RADIO_LOSS), int(Stream.RADIO_CAPACITY)
@@ -82,7 +82,7 @@ class Medium:
             return Delivery(np.full(n, -1, np.int64))
         out, tally = _broadcast(self.rng.seed_key, step, senders, receivers, np.asarray(positions, np.float64),
                                 self.params.comm_range ** 2, self.params.p_noise, n)
-        sent, lost, out_of_range, arrived, delivered = (int(v) for v in tally)
+        sent, lost, out_of_range, arrived, delivered = tally.tolist()
         return Delivery(out, RadioCounts(sent=sent, lost=lost, out_of_range=out_of_range,
                                          dropped_capacity=arrived - delivered, delivered=delivered))
 
@@ -99,28 +99,46 @@ class Medium:
 def _broadcast(seed_key: np.uint64, step: int, senders: np.ndarray, receivers: np.ndarray, positions: np.ndarray,
                range2: float, p_noise: float, n: int) -> tuple[np.ndarray, np.ndarray]:
     """Every (sender, receiver) pair: in range? lost? Each receiver keeps the arrived packet
-    with the highest random priority. Returns the packet row per robot and the tallies
-    (sent, lost, out of range, arrived, delivered)."""
+    with the highest random priority (the first row on a tie). Returns the packet row per
+    robot and the tallies (sent, lost, out of range, arrived, delivered).
+
+    The pass over a receiver's senders has no branches: both keyed draws are made for every
+    pair and masked, so it compiles to vector instructions (about 5x faster than drawing only
+    where needed); the draws, and so the deliveries, are the same."""
     out = np.full(n, -1, np.int64)
     tally = np.zeros(5, np.int64)
+    m = senders.shape[0]
+    # What depends on the sender only, gathered once: position and its parts of both keys.
+    sx, sy = np.empty(m), np.empty(m)
+    loss_key, priority_key = np.empty(m, np.uint64), np.empty(m, np.uint64)
+    loss_base, priority_base = stream_key(seed_key, _LOSS, step), stream_key(seed_key, _CAPACITY, step)
+    for row in range(m):
+        s = senders[row]
+        sx[row], sy[row] = positions[s, 0], positions[s, 1]
+        loss_key[row] = loss_base ^ robot_key(s)
+        priority_key[row] = priority_base ^ robot_key(s)
+    priority = np.empty(m)
     for r in receivers:
+        rx, ry, receiver = positions[r, 0], positions[r, 1], other_key(r)
+        sent = out_of_range = lost = 0
+        for row in range(m):
+            dx, dy = sx[row] - rx, sy[row] - ry
+            other = senders[row] != r
+            near = dx * dx + dy * dy <= range2
+            kept = uniform_of(loss_key[row] ^ receiver, 0) >= p_noise
+            drawn = uniform_of(priority_key[row] ^ receiver, 0)
+            sent += other
+            out_of_range += other & (not near)
+            lost += other & near & (not kept)
+            priority[row] = drawn if other and near and kept else -1.0
         best, best_priority = -1, -1.0
-        for row in range(senders.shape[0]):
-            s = senders[row]
-            if s == r:
-                continue
-            tally[0] += 1
-            dx, dy = positions[s, 0] - positions[r, 0], positions[s, 1] - positions[r, 1]
-            if dx * dx + dy * dy > range2:
-                tally[2] += 1
-                continue
-            if uniform_at(seed_key, _LOSS, s, step, 0, r) < p_noise:
-                tally[1] += 1
-                continue
-            tally[3] += 1
-            priority = uniform_at(seed_key, _CAPACITY, s, step, 0, r)
-            if priority > best_priority:
-                best, best_priority = row, priority
+        for row in range(m):
+            if priority[row] > best_priority:
+                best, best_priority = row, priority[row]
+        tally[0] += sent
+        tally[1] += lost
+        tally[2] += out_of_range
+        tally[3] += sent - out_of_range - lost
         if best >= 0:
             out[r] = best
             tally[4] += 1
