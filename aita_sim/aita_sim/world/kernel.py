@@ -34,6 +34,40 @@ class StepParams(NamedTuple):
     pick_hold: np.ndarray  # int64 [N_TASKS]: per stage, the steps a picked resource is held
 
 
+class PackedParams(NamedTuple):
+    """:class:`StepParams` as five arrays: what the compiled step is called with. Numba
+    takes a nested tuple apart field by field on every call (~6 us a step at 40 robots, a
+    sixth of the world's step); arrays cost it a pointer each."""
+
+    reals: np.ndarray  # float64
+    whole: np.ndarray  # int64 (counts, steps and flags)
+    areas: np.ndarray
+    drop_wait: np.ndarray
+    pick_hold: np.ndarray
+
+
+def pack(p: StepParams) -> PackedParams:
+    """The arrays :func:`step` unpacks back into ``p``."""
+    g = p.goals
+    reals = np.array([g.radius, g.reached_m, g.memory_radius, g.max_speed, g.walk_speed, g.walk_turn, p.box.half_w,
+                      p.box.half_h, p.radius, p.sensor_range, p.avoid_gain, p.turn_gain, p.wheel_base, p.dt,
+                      p.pickup_radius], np.float64)
+    whole = np.array([g.timeout, g.memory_steps, g.random_walk, g.marker, p.avoidance, p.contact_passes,
+                      p.return_to_pickup], np.int64)
+    return PackedParams(reals, whole, np.ascontiguousarray(p.box.areas, np.float64),
+                        np.ascontiguousarray(p.drop_wait, np.int64), np.ascontiguousarray(p.pick_hold, np.int64))
+
+
+@nb.njit(cache=True)
+def unpack(reals: np.ndarray, whole: np.ndarray, areas: np.ndarray, drop_wait: np.ndarray,
+           pick_hold: np.ndarray) -> StepParams:
+    """The :class:`StepParams` that :func:`pack` packed."""
+    goals = GoalParams(reals[0], reals[1], whole[0], whole[1], reals[2], reals[3], whole[2] != 0, reals[4], reals[5],
+                       whole[3] != 0)
+    return StepParams(goals, Box(reals[6], reals[7], areas), reals[8], reals[9], whole[4] != 0, reals[10], reals[11],
+                      reals[12], reals[13], whole[5], reals[14], whole[6] != 0, drop_wait, pick_hold)
+
+
 @nb.njit(cache=True)
 def tally(active: np.ndarray, failed: np.ndarray, task: np.ndarray, state: np.ndarray, work: np.ndarray,
           res_stage: np.ndarray, processed_stage: int) -> tuple[np.ndarray, int, np.ndarray]:
@@ -80,14 +114,18 @@ def decide(task: np.ndarray, state: np.ndarray, live: np.ndarray, s_task: np.nda
 
 
 @nb.njit(cache=True)
-def step(k: int, seed_key: np.uint64, p: StepParams, task: np.ndarray, state: np.ndarray, go_home: np.ndarray,
+def step(k: int, seed_key: np.uint64, reals: np.ndarray, whole: np.ndarray, areas: np.ndarray,
+         drop_wait: np.ndarray, pick_hold: np.ndarray, task: np.ndarray, state: np.ndarray, go_home: np.ndarray,
          pos: np.ndarray, heading: np.ndarray, waypoint: np.ndarray, waypoint_step: np.ndarray,
          activity: np.ndarray, s_task: np.ndarray, s_state: np.ndarray, carrying: np.ndarray, work: np.ndarray,
          distance: np.ndarray, activity_changes: np.ndarray, label: np.ndarray, task_changes: np.ndarray,
          active: np.ndarray, failed: np.ndarray, leaving: np.ndarray, forage_point: np.ndarray,
          forage_step: np.ndarray, dwell_kind: np.ndarray, dwell_until: np.ndarray, returning: np.ndarray,
-         res_pos: np.ndarray, res_stage: np.ndarray, res_carrier: np.ndarray) -> None:
-    """Execute step ``k`` of every robot's decision (``task``, ``state``, ``go_home``) in place."""
+         res_pos: np.ndarray, res_stage: np.ndarray, res_carrier: np.ndarray, free_head: np.ndarray,
+         free_next: np.ndarray, free_prev: np.ndarray, free_cell: np.ndarray, free_grid: np.ndarray) -> None:
+    """Execute step ``k`` of every robot's decision (``task``, ``state``, ``go_home``) in place
+    (the parameters as :func:`pack` packs them)."""
+    p = unpack(reals, whole, areas, drop_wait, pick_hold)
     n = pos.shape[0]
     live = np.empty(n, np.bool_)
     for i in range(n):
@@ -119,8 +157,8 @@ def step(k: int, seed_key: np.uint64, p: StepParams, task: np.ndarray, state: np
     marker = p.goals.marker
     resources.drop(k, seed_key, live, carrying, pos, waypoint, work, res_pos, res_stage, res_carrier,
                    p.goals.reached_m, p.box.areas, marker, p.drop_wait, dwell_kind, dwell_until, p.return_to_pickup,
-                   forage_step, returning, 2 * p.radius)
+                   forage_step, returning, 2 * p.radius, free_head, free_next, free_prev, free_cell, free_grid)
     resources.pick(k, seed_key, p.box, p.pickup_radius, p.radius, live, carrying, activity, leaving, pos, waypoint,
                    waypoint_step, res_pos, res_stage, res_carrier, forage_point, forage_step, marker, p.pick_hold,
-                   dwell_kind, dwell_until)
+                   dwell_kind, dwell_until, free_head, free_next, free_prev, free_cell, free_grid)
     resources.carry(pos, res_pos, carrying)

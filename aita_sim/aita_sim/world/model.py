@@ -19,8 +19,9 @@ from aita_allocators.core.random import CounterRandom, Stream
 from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, TASK_NAMES
 from aita_sim.world import draws, kernel
 from aita_sim.world.arena import DUMP, FORAGE, Arena
+from aita_sim.world.free_index import FreeIndex
 from aita_sim.world.geometry import Box, areas_of
-from aita_sim.world.kernel import StepParams
+from aita_sim.world.kernel import StepParams, pack
 from aita_sim.world.navigation import GoalParams
 from aita_sim.world.params import WorldParams
 from aita_sim.world.resources import DUMPED, IN_TRANSIT, PROCESSED, RAW  # noqa: F401 (the stages live here too)
@@ -64,6 +65,7 @@ class WorldState:
     res_pos: np.ndarray  # [M, 2]
     res_stage: np.ndarray  # uint8 [M]
     res_carrier: np.ndarray  # int64 [M]: robot carrying it, or -1
+    free: FreeIndex  # where the free resources lie (kept up to date by the step)
 
 
 class World:
@@ -81,9 +83,9 @@ class World:
         goals = GoalParams(p.radius, p.waypoint_reached, p.waypoint_timeout, p.forage_memory_steps,
                            p.forage_memory_radius, p.max_speed, p.search == "random_walk", p.random_walk_speed,
                            p.random_walk_turn, p.drop_point == "marker")
-        self._step_params = StepParams(goals, box, p.radius, p.sensor_range, p.avoidance, p.avoid_gain, p.turn_gain,
-                                       p.wheel_base, params.dt, p.contact_passes, p.pickup_radius, p.return_to_pickup,
-                                       self._drop_wait, self._pick_hold)
+        self._step_params = pack(StepParams(goals, box, p.radius, p.sensor_range, p.avoidance, p.avoid_gain,
+                                            p.turn_gain, p.wheel_base, params.dt, p.contact_passes, p.pickup_radius,
+                                            p.return_to_pickup, self._drop_wait, self._pick_hold))
         self.state = self._initial_state()
 
     def _uniform(self, ids: np.ndarray, step: int, count: int, salt: int) -> np.ndarray:
@@ -92,6 +94,7 @@ class World:
     def _initial_state(self) -> WorldState:
         n, m = self.robots, self.params.arena.resources
         ids = np.arange(n)
+        res_pos, res_stage, res_carrier = self._place_resources(m), np.full(m, RAW, np.uint8), np.full(m, -1, np.int64)
         pos = self._place_robots(ids)
         heading = (self._uniform(ids, 0, 1, salt=draws.HEADING)[:, 0] * 2 - 1) * np.pi
         return WorldState(
@@ -103,8 +106,15 @@ class World:
             failed=np.zeros(n, bool), leaving=np.zeros(n, bool), forage_point=np.zeros((n, 2)),
             forage_step=np.full(n, -1, np.int64), dwell_kind=np.zeros(n, np.int8),
             dwell_until=np.zeros(n, np.int64), returning=np.zeros(n, bool),
-            res_pos=self._place_resources(m), res_stage=np.full(m, RAW, np.uint8),
-            res_carrier=np.full(m, -1, np.int64))
+            res_pos=res_pos, res_stage=res_stage, res_carrier=res_carrier,
+            free=FreeIndex.build(res_pos, res_stage, res_carrier, PROCESSED, self.params.robot.pickup_radius,
+                                 self.arena.half_width, self.arena.half_height))
+
+    def relist_resources(self) -> None:
+        """After resources were edited by hand (their stage, carrier or place), list the free
+        ones again where they are (the step keeps the list itself)."""
+        s = self.state
+        s.free.refill(s.res_pos, s.res_stage, s.res_carrier, PROCESSED)
 
     def _start_square(self, count: int) -> np.ndarray | None:
         """robot.start: home: [x0, y0, x1, y1] of the dump area, grown about its centre (within
@@ -190,11 +200,12 @@ class World:
         s = self.state
         k = s.step
         self._workforce(k)
-        kernel.step(k, self.rng.seed_key, self._step_params, np.asarray(task), np.asarray(state),
+        kernel.step(k, self.rng.seed_key, *self._step_params, np.asarray(task), np.asarray(state),
                     np.asarray(go_home, bool), s.pos, s.heading, s.waypoint, s.waypoint_step, s.activity, s.task,
                     s.state, s.carrying, s.work, s.distance, s.activity_changes, s.label, s.task_changes, s.active,
                     s.failed, s.leaving, s.forage_point, s.forage_step, s.dwell_kind, s.dwell_until, s.returning,
-                    s.res_pos, s.res_stage, s.res_carrier)
+                    s.res_pos, s.res_stage, s.res_carrier, s.free.head, s.free.nxt, s.free.prev, s.free.cell,
+                    s.free.grid)
         s.step = k + 1
 
     def _workforce(self, k: int) -> None:

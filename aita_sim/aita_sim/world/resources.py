@@ -10,7 +10,7 @@ import numpy as np
 from aita_allocators.core.random import Stream, uniform_at
 from aita_sim.world import draws
 from aita_sim.world.arena import DUMP, FORAGE, TRANSIT, WASTE
-from aita_sim.world.cells import cell_list
+from aita_sim.world.free_index import cell_at, insert, remove
 from aita_sim.world.geometry import Box, area_at, point_in, well_inside
 
 # Resource stages, as in aita_msgs/WorldSnapshot. A task picks the stage equal to its index.
@@ -38,12 +38,15 @@ def release(k: int, dwell_kind: np.ndarray, dwell_until: np.ndarray, waypoint_st
 def drop(k: int, seed_key: np.uint64, live: np.ndarray, carrying: np.ndarray, pos: np.ndarray, waypoint: np.ndarray,
          work: np.ndarray, res_pos: np.ndarray, res_stage: np.ndarray, res_carrier: np.ndarray, reached_m: float,
          areas: np.ndarray, marker: bool, drop_wait: np.ndarray, dwell_kind: np.ndarray, dwell_until: np.ndarray,
-         return_to_pickup: bool, forage_step: np.ndarray, returning: np.ndarray, margin: float) -> None:
+         return_to_pickup: bool, forage_step: np.ndarray, returning: np.ndarray, margin: float, head: np.ndarray,
+         nxt: np.ndarray, prev: np.ndarray, cell: np.ndarray, grid: np.ndarray) -> None:
     """A carrier at its drop point inside the right area (with marker drop points: as soon as
     it is ``margin`` inside the area, where the next task's searchers reach it), puts its
     resource down: the resource moves one stage on and the robot's work
-    counter of that stage's task grows. With a drop wait [low, high] for the stage, it first
-    stands there a uniform number of steps in that range, and the drop counts when they are over."""
+    counter of that stage's task grows (and the resource, free again unless processed, is
+    listed in the free index where it lies). With a drop wait [low, high] for the stage, it
+    first stands there a uniform number of steps in that range, and the drop counts when they
+    are over."""
     for i in range(pos.shape[0]):
         res = carrying[i]
         if not live[i] or res < 0 or dwell_kind[i] == HOLDING:
@@ -72,6 +75,8 @@ def drop(k: int, seed_key: np.uint64, live: np.ndarray, carrying: np.ndarray, po
         res_stage[res] = stage + 1
         res_pos[res, 0], res_pos[res, 1] = pos[i, 0], pos[i, 1]
         res_carrier[res] = -1
+        if stage + 1 < PROCESSED:
+            insert(res, pos[i, 0], pos[i, 1], head, nxt, prev, cell, grid)
         carrying[i] = -1
         work[i, stage] += 1
         if return_to_pickup and stage == RAW and forage_step[i] >= 0:
@@ -83,38 +88,35 @@ def pick(k: int, seed_key: np.uint64, box: Box, pickup_radius: float, radius: fl
          carrying: np.ndarray, activity: np.ndarray, leaving: np.ndarray, pos: np.ndarray, waypoint: np.ndarray,
          waypoint_step: np.ndarray, res_pos: np.ndarray, res_stage: np.ndarray, res_carrier: np.ndarray,
          forage_point: np.ndarray, forage_step: np.ndarray, marker: bool, pick_hold: np.ndarray,
-         dwell_kind: np.ndarray, dwell_until: np.ndarray) -> None:
+         dwell_kind: np.ndarray, dwell_until: np.ndarray, head: np.ndarray, nxt: np.ndarray, prev: np.ndarray,
+         cell: np.ndarray, grid: np.ndarray) -> None:
     """A searching robot picks the nearest free resource of its task's stage within reach
     (lower robot ids first when two want the same one), draws a drop point for it (with marker
     drop points: the next area's centre), and holds it where it stands for the stage's
-    ``pick_hold`` steps before it carries it off."""
-    free = np.flatnonzero((res_carrier < 0) & (res_stage < PROCESSED))
-    if free.shape[0] == 0:
-        return
-    half_w, half_h = box.half_w, box.half_h
-    head, nxt, _, nx, ny, cell = cell_list(res_pos, free, pickup_radius, half_w, half_h)
+    ``pick_hold`` steps before it carries it off. Candidates come from the free index (its
+    cells are at least ``pickup_radius`` wide); a picked resource leaves it."""
+    nx, ny = int(grid[1]), int(grid[2])
     r2 = pickup_radius * pickup_radius
     for i in range(pos.shape[0]):
         if not live[i] or carrying[i] >= 0 or activity[i] < 0 or leaving[i]:
             continue
         want = activity[i]  # the stage a task picks equals the task's index
-        cx = min(max(int((pos[i, 0] + half_w) / cell), 0), nx - 1)
-        cy = min(max(int((pos[i, 1] + half_h) / cell), 0), ny - 1)
+        cx, cy = cell_at(pos[i, 0], pos[i, 1], grid)
         best, best_d2 = -1, np.inf
         for gx in range(max(cx - 1, 0), min(cx + 2, nx)):
             for gy in range(max(cy - 1, 0), min(cy + 2, ny)):
-                row = head[gx * ny + gy]
-                while row >= 0:
-                    r = free[row]
-                    if res_stage[r] == want and res_carrier[r] < 0:
+                r = head[gx * ny + gy]
+                while r >= 0:
+                    if res_stage[r] == want:
                         dx, dy = res_pos[r, 0] - pos[i, 0], res_pos[r, 1] - pos[i, 1]
                         d2 = dx * dx + dy * dy
                         if d2 <= r2 and (d2 < best_d2 or (d2 == best_d2 and r < best)):
                             best, best_d2 = r, d2
-                    row = nxt[row]
+                    r = nxt[r]
         if best >= 0:
             carrying[i] = best
             res_carrier[best] = i
+            remove(best, head, nxt, prev, cell)
             if res_stage[best] == RAW:
                 forage_point[i, 0], forage_point[i, 1], forage_step[i] = res_pos[best, 0], res_pos[best, 1], k
             u0, u1 = 0.5, 0.5

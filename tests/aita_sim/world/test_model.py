@@ -188,6 +188,7 @@ def test_foragers_with_a_memory_search_near_their_last_find(experiment) -> None:
         s.forage_point[:] = (1.0, 1.0)
         s.forage_step[:] = 0
         s.res_stage[:] = PROCESSED  # nothing to pick: the robots only search
+        world.relist_resources()
         drawn = []
         for _ in range(200):
             s.waypoint[:] = s.pos  # reached: every searcher draws a new waypoint this step

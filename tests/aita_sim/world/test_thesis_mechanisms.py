@@ -36,6 +36,7 @@ def put_resource(world: World, where: np.ndarray, stage: int) -> None:
     s.res_stage[:] = 3
     s.res_stage[0], s.res_pos[0] = stage, where
     s.pos[0] = where
+    world.relist_resources()
 
 
 def test_a_nest_processor_holds_its_resource_200_steps_where_it_picked_it(experiment) -> None:
