@@ -92,21 +92,23 @@ def _merge(packet: np.ndarray, p_task: np.ndarray, p_state: np.ndarray, p_work: 
            task: np.ndarray, state: np.ndarray, work: np.ndarray, heard: np.ndarray) -> None:
     """Row b takes, per robot, the fresher of its entry and packet ``packet[b]``'s entry;
     work counters take the larger value (they only grow)."""
-    rows = np.flatnonzero(packet >= 0)
-    if rows.shape[0] == 0:
-        return
-    n = task.shape[1]
-    # Snapshot the packets first: they may alias the rows being written.
-    src = packet[rows]
-    s_task, s_state, s_work, s_heard = p_task[src].copy(), p_state[src].copy(), p_work[src].copy(), p_heard[src].copy()
-    for k in range(rows.shape[0]):
-        b = rows[k]
+    # Snapshot the packets first (whole: four block copies are cheaper than gathering the
+    # delivered rows): they may alias the rows being written.
+    s_task, s_state, s_work, s_heard = p_task.copy(), p_state.copy(), p_work.copy(), p_heard.copy()
+    n, tasks = task.shape[1], work.shape[2]
+    for b in range(task.shape[0]):
+        src = packet[b]
+        if src < 0:
+            continue
+        # Selects, not branches: the loops compile to vector instructions.
         for j in range(n):
-            if s_heard[k, j] > heard[b, j]:
-                task[b, j], state[b, j], heard[b, j] = s_task[k, j], s_state[k, j], s_heard[k, j]
-            for t in range(work.shape[2]):
-                if s_work[k, j, t] > work[b, j, t]:
-                    work[b, j, t] = s_work[k, j, t]
+            take = s_heard[src, j] > heard[b, j]
+            task[b, j] = s_task[src, j] if take else task[b, j]
+            state[b, j] = s_state[src, j] if take else state[b, j]
+            heard[b, j] = s_heard[src, j] if take else heard[b, j]
+        mine, theirs = work[b].reshape(n * tasks), s_work[src].reshape(n * tasks)  # C-contiguous rows
+        for q in range(n * tasks):
+            mine[q] = max(mine[q], theirs[q])
 
 
 @nb.njit(cache=True)
@@ -137,12 +139,13 @@ def _demand(work: np.ndarray, initial_0: float, initial_1: float, initial_2: flo
     over the roster (int64 sums: no overflow), the same float operations in the same order."""
     out = np.empty((work.shape[0], N_TASKS))
     for b in range(work.shape[0]):
-        total = np.zeros(N_TASKS, np.int64)
+        w0 = w1 = w2 = 0
         for j in range(work.shape[1]):
-            for t in range(N_TASKS):
-                total[t] += work[b, j, t]
-        out[b, 0], out[b, 1], out[b, 2] = demand_of_totals(initial_0, initial_1, initial_2, grown, float(total[0]),
-                                                           float(total[1]), float(total[2]))
+            w0 += np.int64(work[b, j, 0])
+            w1 += np.int64(work[b, j, 1])
+            w2 += np.int64(work[b, j, 2])
+        out[b, 0], out[b, 1], out[b, 2] = demand_of_totals(initial_0, initial_1, initial_2, grown, float(w0),
+                                                           float(w1), float(w2))
     return out
 
 
