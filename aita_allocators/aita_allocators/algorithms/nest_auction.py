@@ -13,11 +13,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 
 from aita_allocators.algorithms.caita import Caita, CaitaParams
 from aita_allocators.algorithms.information_centre import CentreView, Replies, Reports
-from aita_allocators.core.demand import demand_from_work
+from aita_allocators.core.demand import demand_from_work, demand_of_totals, growth
 from aita_allocators.core.interface import Context
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, State
@@ -69,38 +70,90 @@ class AuctionCentre:
         return CentreView(demand=demand, supply=supply, gone=gone)
 
     def handle(self, reports: Reports) -> Replies:
-        """Renew, release or award contracts for this step's reporters."""
+        """Renew, release or award contracts for this step's reporters (one compiled call)."""
         step, ids = reports.step, np.asarray(reports.robot_ids, np.int64)
-        self.work[ids] = np.maximum(self.work[ids], np.asarray(reports.work, np.uint32))
-        self.last_report[ids] = step
-        self.task[~self._live(step)] = NO_TASK  # lapsed contracts
-        view = self.view(step)
-        slots = np.ceil(np.maximum(view.demand, 0.0) - 1e-9).astype(np.int64)
-        carrying = np.asarray(reports.carrying, bool)
-        # Release: holders of over-subscribed tasks, least experienced first (not while carrying).
-        for t in range(N_TASKS):
-            excess = int(view.supply[t] - slots[t])
-            holders = ids[(self.task[ids] == t) & ~carrying]
-            if excess > 0 and holders.size:
-                order = np.lexsort((holders, self.work[holders, t]))
-                self.task[holders[order[:excess]]] = NO_TASK
-        # Renew the contracts still held.
-        held = self.task[ids] >= 0
-        self.expires[ids[held]] = step + self.params.contract_steps
-        # Award open units to bidders, highest experience first.
-        open_units = slots - np.bincount(self.task[self._live(step)], minlength=N_TASKS)[:N_TASKS]
-        bidders = ids[(self.task[ids] < 0) & ~carrying]
-        for robot in bidders[np.argsort(-self.work[bidders].max(axis=1), kind="stable")]:
-            candidates = np.flatnonzero(open_units > 0)
-            if candidates.size == 0:
-                break
-            t = int(candidates[np.argmax(self.work[robot, candidates])])
-            self.task[robot], self.expires[robot] = t, step + self.params.contract_steps
-            open_units[t] -= 1
-        task = self.task[ids].copy()
-        # Carriers keep what they do; everyone else gets the contract's task (or rest).
-        task = np.where(carrying, reports.task, task).astype(np.int8)
-        state = np.where(task >= 0, int(State.CORE_WORKER), int(State.RESTING)).astype(np.int8)
+        initial = self.context.demand.initial
+        task, demand = _auction(ids, np.asarray(reports.work, np.uint32), np.asarray(reports.task, np.int8),
+                                np.asarray(reports.carrying, np.bool_), step, self.params.contract_steps, self.task,
+                                self.expires, self.work, self.last_report, float(initial[0]), float(initial[1]),
+                                float(initial[2]), growth(self.context.demand, step))
+        state = _STATE_OF_TASK[task.astype(np.int64) + 1]
         return Replies(robot_ids=ids, task=task, state=state, potential=np.zeros((ids.shape[0], N_TASKS), np.int16),
-                       demand=np.repeat(view.demand[None, :], ids.shape[0], axis=0))
+                       demand=np.repeat(demand[None, :], ids.shape[0], axis=0))
 
+
+# The reply's state per task (NO_TASK first): a contract's holder works, everyone else rests.
+_STATE_OF_TASK = np.array([State.RESTING] + [State.CORE_WORKER] * N_TASKS, np.int8)
+
+
+@nb.njit(cache=True)
+def _auction(ids: np.ndarray, r_work: np.ndarray, r_task: np.ndarray, carrying: np.ndarray, step: int,
+             contract_steps: int, task: np.ndarray, expires: np.ndarray, work: np.ndarray, last_report: np.ndarray,
+             initial_0: float, initial_1: float, initial_2: float, grown: float) -> tuple[np.ndarray, np.ndarray]:
+    """One step's reports through the auction, in place on the centre's arrays: their work and
+    report step taken in, lapsed contracts cleared; holders of over-subscribed tasks released,
+    least experienced first (lower ids first on a tie; carriers never); contracts still held
+    renewed; open units awarded to the free bidders, most experienced first (report order on
+    a tie), each to the open task it has most experience in (the lowest task on a tie).
+    Returns the replies' tasks (carriers keep theirs) and the nest's demand."""
+    n, rows = task.shape[0], ids.shape[0]
+    for r in range(rows):
+        j = ids[r]
+        for t in range(N_TASKS):
+            work[j, t] = max(work[j, t], r_work[r, t])
+        last_report[j] = step
+    supply = np.zeros(N_TASKS, np.int64)
+    totals = np.zeros(N_TASKS, np.int64)
+    for j in range(n):
+        if task[j] >= 0 and expires[j] < step:
+            task[j] = NO_TASK  # lapsed
+        if task[j] >= 0:
+            supply[task[j]] += 1
+        for t in range(N_TASKS):
+            totals[t] += work[j, t]
+    demand = np.empty(N_TASKS)
+    demand[0], demand[1], demand[2] = demand_of_totals(initial_0, initial_1, initial_2, grown, float(totals[0]),
+                                                       float(totals[1]), float(totals[2]))
+    slots = np.empty(N_TASKS, np.int64)
+    for t in range(N_TASKS):
+        slots[t] = int(np.ceil(max(demand[t], 0.0) - 1e-9))
+    for t in range(N_TASKS):
+        excess = supply[t] - slots[t]
+        if excess <= 0:
+            continue
+        holders = np.array([j for j in ids if task[j] == t], np.int64)
+        keep = np.array([not carrying[r] for r in range(rows) if task[ids[r]] == t])
+        holders = holders[keep]
+        # Least experienced first, then the lower id: a stable sort by id, then by work.
+        holders = holders[np.argsort(holders, kind="mergesort")]
+        holders = holders[np.argsort(work[holders, t], kind="mergesort")]
+        for j in holders[:excess]:
+            task[j] = NO_TASK
+    live = np.zeros(N_TASKS, np.int64)
+    for r in range(rows):
+        if task[ids[r]] >= 0:
+            expires[ids[r]] = step + contract_steps
+    for j in range(n):
+        if task[j] >= 0 and expires[j] >= step:
+            live[task[j]] += 1
+    open_units = slots - live
+    bidders = np.array([ids[r] for r in range(rows) if task[ids[r]] < 0 and not carrying[r]], np.int64)
+    key = np.empty(bidders.shape[0], np.int64)
+    for b in range(bidders.shape[0]):
+        experience = max(work[bidders[b], 0], work[bidders[b], 1], work[bidders[b], 2])
+        # The order the array form gave: minus the experience as uint32, which wraps, so the
+        # bidders with no experience come first and the others follow, most experienced first.
+        key[b] = (2**32 - np.int64(experience)) % 2**32
+    for j in bidders[np.argsort(key, kind="mergesort")]:
+        pick, most = -1, -1
+        for t in range(N_TASKS):
+            if open_units[t] > 0 and int(work[j, t]) > most:
+                pick, most = t, int(work[j, t])
+        if pick < 0:
+            break
+        task[j], expires[j] = pick, step + contract_steps
+        open_units[pick] -= 1
+    out = np.empty(rows, np.int8)
+    for r in range(rows):
+        out[r] = r_task[r] if carrying[r] else task[ids[r]]
+    return out, demand

@@ -154,3 +154,69 @@ def test_the_psi_round_draws_its_move_coins_as_the_run_generator_does() -> None:
                     generator.uniform(Stream.PSI_MOVE, robots, step)[:, 0], *rest[3:])
         for g, w in zip(got, want):
             np.testing.assert_array_equal(g, w)
+
+
+def auction_as_arrays(ids, r_work, r_task, carrying, step, contract_steps, task, expires, work, last_report,
+                      demand_of):
+    """The nest auction's step as array expressions: the reference (``demand_of`` maps the
+    total work to the demand)."""
+    from aita_allocators.core.vocabulary import NO_TASK
+
+    work[ids] = np.maximum(work[ids], r_work)
+    last_report[ids] = step
+    task[~((task >= 0) & (expires >= step))] = NO_TASK
+    live = (task >= 0) & (expires >= step)
+    supply = np.bincount(task[live], minlength=N_TASKS)[:N_TASKS]
+    demand = demand_of(work.sum(axis=0, dtype=np.int64))
+    slots = np.ceil(np.maximum(demand, 0.0) - 1e-9).astype(np.int64)
+    for t in range(N_TASKS):
+        excess = int(supply[t] - slots[t])
+        holders = ids[(task[ids] == t) & ~carrying]
+        if excess > 0 and holders.size:
+            order = np.lexsort((holders, work[holders, t]))
+            task[holders[order[:excess]]] = NO_TASK
+    held = task[ids] >= 0
+    expires[ids[held]] = step + contract_steps
+    open_units = slots - np.bincount(task[(task >= 0) & (expires >= step)], minlength=N_TASKS)[:N_TASKS]
+    bidders = ids[(task[ids] < 0) & ~carrying]
+    for robot in bidders[np.argsort(-work[bidders].max(axis=1), kind="stable")]:
+        candidates = np.flatnonzero(open_units > 0)
+        if candidates.size == 0:
+            break
+        t = int(candidates[np.argmax(work[robot, candidates])])
+        task[robot], expires[robot] = t, step + contract_steps
+        open_units[t] -= 1
+    return np.where(carrying, r_task, task[ids]).astype(np.int8), demand
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_the_compiled_nest_auction_equals_the_array_form(seed: int) -> None:
+    from aita_allocators.algorithms.nest_auction import _auction
+    from aita_allocators.core.demand import demand_of_totals
+
+    rng = np.random.default_rng(seed)
+    n, contract_steps, released, awarded = 30, 40, 0, 0
+    mine = [np.full(n, -1, np.int8), np.full(n, -1, np.int64), np.zeros((n, N_TASKS), np.uint32),
+            np.full(n, -1, np.int64)]
+    theirs = [a.copy() for a in mine]
+    for step in range(0, 3000, 7):
+        ids = rng.choice(n, int(rng.integers(0, n)), replace=False).astype(np.int64)
+        # A third of the robots never deliver anything: bidders without experience too.
+        delivered = rng.integers(0, 4, (ids.size, N_TASKS)).astype(np.uint32) * (step // 100) * (ids[:, None] % 3 > 0)
+        r_work = np.maximum(mine[2][ids], delivered.astype(np.uint32))
+        r_task = rng.integers(-1, 3, ids.size).astype(np.int8)
+        carrying = rng.random(ids.size) < 0.2
+        # Demand that rises and falls, so contracts are awarded, renewed and released.
+        grown = float(theirs[2][:, 0].sum(dtype=np.int64) + rng.integers(-10, 20))
+        held_before = int((theirs[0] >= 0).sum())
+        got = _auction(ids, r_work, r_task, carrying, step, contract_steps, *mine, 5.0, 0.0, 0.0, grown)
+        want = auction_as_arrays(ids, r_work.copy(), r_task, carrying, step, contract_steps, *theirs,
+                                 lambda w, g=grown: np.array(demand_of_totals(5.0, 0.0, 0.0, g, *map(float, w))))
+        held_after = int((theirs[0] >= 0).sum())
+        released += max(held_before - held_after, 0)
+        awarded += max(held_after - held_before, 0)
+        np.testing.assert_array_equal(got[0], want[0])
+        np.testing.assert_array_equal(got[1], want[1])
+        for a, b in zip(mine, theirs):
+            np.testing.assert_array_equal(a, b)
+    assert released > 0 and awarded > 0  # contracts were both won and given up
