@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, ClassVar, Literal
 
+import numba as nb
 import numpy as np
 
 from aita_allocators.core.aita import AitaParams, AitaState
@@ -66,25 +67,46 @@ class Caita(Allocator[CaitaState, CaitaParams]):
                           np.full(batch, _NEVER, np.int64))
 
     def step(self, state: CaitaState, obs: Observation) -> tuple[CaitaState, Decision]:
-        """Apply the nest's reply, then decide whether to report now or walk home."""
-        params = self.params
-        aita = state.aita.copy()
-        last_contact, last_report = state.last_contact.copy(), state.last_report.copy()
-        applied = obs.reply.delivered & ~obs.carrying
-        aita.task[applied] = obs.reply.task[applied]
-        aita.state[applied] = obs.reply.state[applied]
-        aita.potential[applied] = obs.reply.potential[applied]
-        last_contact[obs.reply.delivered] = obs.step
-        home_free = obs.in_dump & ~obs.carrying & obs.active
-        report = home_free & (obs.step - last_report >= params.report_interval)
-        last_report[report] = obs.step
-        since = last_contact if params.timer_from == "contact" else np.maximum(last_report, 0)
-        go_home = (obs.step - since >= params.report_period) & ~obs.carrying
+        """Apply the nest's reply, then decide whether to report now or walk home (one
+        compiled call: as a dozen array operations it cost more than the nest's answer)."""
+        params, reply = self.params, obs.reply
+        task, aita_state, potential, last_contact, last_report, go_home, report = _step(
+            obs.step, state.aita.task, state.aita.state, state.aita.potential, state.last_contact, state.last_report,
+            reply.delivered, reply.task, reply.state, reply.potential, obs.carrying, obs.in_dump, obs.active,
+            params.report_interval, params.report_period, params.timer_from == "contact")
         batch = obs.robot_ids.shape[0]
-        decision = Decision(task=aita.task, state=aita.state, potential=aita.potential, go_home=go_home,
-                            report=report, demand_belief=np.full((batch, N_TASKS), np.nan))
-        return CaitaState(aita, last_contact, last_report), decision
+        decision = Decision(task=task, state=aita_state, potential=potential, go_home=go_home, report=report,
+                            demand_belief=np.full((batch, N_TASKS), np.nan))
+        return CaitaState(AitaState(aita_state, task, potential), last_contact, last_report), decision
 
     def packets(self, state: CaitaState) -> Packets:
         """CAITA robots do not gossip."""
         return Packets.empty(self.context.roster)
+
+
+@nb.njit(cache=True)
+def _step(step: int, task: np.ndarray, state: np.ndarray, potential: np.ndarray, last_contact: np.ndarray,
+          last_report: np.ndarray, delivered: np.ndarray, reply_task: np.ndarray, reply_state: np.ndarray,
+          reply_potential: np.ndarray, carrying: np.ndarray, in_dump: np.ndarray, active: np.ndarray,
+          report_interval: int, report_period: int, from_contact: bool
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:meth:`Caita.step` on new arrays: a delivered reply replaces the assignment of a robot
+    not carrying and counts as contact; a robot home, free and in the arena reports once
+    ``report_interval`` steps passed since its last report; one that has not had contact (or
+    not reported) for ``report_period`` steps walks home unless it carries."""
+    task, state, potential = task.copy(), state.copy(), potential.copy()
+    last_contact, last_report = last_contact.copy(), last_report.copy()
+    batch = task.shape[0]
+    go_home, report = np.empty(batch, np.bool_), np.empty(batch, np.bool_)
+    for b in range(batch):
+        if delivered[b]:
+            if not carrying[b]:
+                task[b], state[b] = reply_task[b], reply_state[b]
+                potential[b] = reply_potential[b]
+            last_contact[b] = step
+        report[b] = in_dump[b] and not carrying[b] and active[b] and step - last_report[b] >= report_interval
+        if report[b]:
+            last_report[b] = step
+        since = last_contact[b] if from_contact else max(last_report[b], 0)
+        go_home[b] = step - since >= report_period and not carrying[b]
+    return task, state, potential, last_contact, last_report, go_home, report
