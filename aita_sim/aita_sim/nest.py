@@ -43,24 +43,25 @@ def exchange(information_centre: ReportHandler, medium: Medium, reports: Reports
     """Carry ``reports`` (one step's) to the nest's information centre and its replies back."""
     ids = np.asarray(reports.robot_ids, np.int64)
     rows = ids.shape[0]
+    # Both legs' draws at once: they are keyed by robot, so drawing a reply's loss for a
+    # report that never arrived changes nothing (it is masked out below).
     reached = medium.leg(reports.step, ids, Stream.REPORT_LOSS)
-    answered = np.zeros(rows, bool)
-    hit = np.flatnonzero(reached)
-    everyone = hit.size == rows  # the common case: the batch and the replies pass as they are
-    task, state = np.zeros(rows, np.int8), np.zeros(rows, np.int8)
-    potential = np.zeros((rows, N_TASKS), np.int16)
-    demand = np.zeros((rows, N_TASKS))
-    if hit.size:
-        replies = information_centre.handle(reports if everyone else Reports(
-            step=reports.step, robot_ids=ids[hit], task=reports.task[hit], state=reports.state[hit],
-            potential=reports.potential[hit], work=reports.work[hit], carrying=reports.carrying[hit]))
-        answered[hit[medium.leg(reports.step, ids[hit], Stream.REPLY_LOSS)]] = True
-        if everyone:
-            task, state, potential, demand = replies.task, replies.state, replies.potential, replies.demand
-        else:
+    answered = reached & medium.leg(reports.step, ids, Stream.REPLY_LOSS)
+    hits = int(np.count_nonzero(reached))
+    if hits == rows and rows:  # the common case: the batch and the replies pass as they are
+        replies = information_centre.handle(reports)
+        task, state, potential, demand = replies.task, replies.state, replies.potential, replies.demand
+    else:
+        task, state = np.zeros(rows, np.int8), np.zeros(rows, np.int8)
+        potential, demand = np.zeros((rows, N_TASKS), np.int16), np.zeros((rows, N_TASKS))
+        if hits:
+            hit = np.flatnonzero(reached)
+            replies = information_centre.handle(Reports(
+                step=reports.step, robot_ids=ids[hit], task=reports.task[hit], state=reports.state[hit],
+                potential=reports.potential[hit], work=reports.work[hit], carrying=reports.carrying[hit]))
             task[hit], state[hit], potential[hit], demand[hit] = (replies.task, replies.state, replies.potential,
                                                                   replies.demand)
-    sent = rows + hit.size
-    delivered = hit.size + int(answered.sum())
+    sent = rows + hits
+    delivered = hits + int(np.count_nonzero(answered))
     return Exchange(reached=reached, answered=answered, task=task, state=state, potential=potential, demand=demand,
                     counts=RadioCounts(sent=sent, lost=sent - delivered, delivered=delivered))

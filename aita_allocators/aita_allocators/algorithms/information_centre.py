@@ -68,16 +68,16 @@ class InformationCentre:
         self.state = np.full(n, State.RESTING, np.int8)
         self.work = np.zeros((n, N_TASKS), np.uint32)
         self.last_report = np.full(n, -1, np.int64)
-        self._staged: list[tuple[Reports, AitaState]] = []
+        # This step's changes, per robot, until a later step's first report commits them.
+        self._staged = np.zeros(n, np.bool_)
+        self._staged_task = np.full(n, NO_TASK, np.int8)
+        self._staged_state = np.full(n, State.RESTING, np.int8)
+        self._staged_work = np.zeros((n, N_TASKS), np.uint32)
         self._staged_step = -1
 
     def _commit(self) -> None:
-        for reports, new in self._staged:
-            ids = reports.robot_ids
-            self.task[ids], self.state[ids] = new.task, new.state
-            self.work[ids] = np.maximum(self.work[ids], reports.work)
-            self.last_report[ids] = reports.step
-        self._staged.clear()
+        _commit(self._staged, self._staged_task, self._staged_state, self._staged_work, self._staged_step, self.task,
+                self.state, self.work, self.last_report)
 
     def _counted(self, step: int) -> np.ndarray:
         return (self.last_report >= 0) & (step - self.last_report <= self.context.gone_after)
@@ -111,9 +111,36 @@ class InformationCentre:
                             np.asarray(reports.potential, np.int16))
         new = aita_step(current, demand - supply, ids, step, self.context.rng, self.params.aita,
                         active=~np.asarray(reports.carrying, bool))
-        self._staged.append((Reports(step, ids, reports.task, reports.state, reports.potential,
-                                     np.asarray(reports.work, np.uint32), reports.carrying), new))
+        _stage(ids, new.task, new.state, np.asarray(reports.work, np.uint32), self._staged, self._staged_task,
+               self._staged_state, self._staged_work)
         return Replies(robot_ids=ids, task=new.task, state=new.state, potential=new.potential, demand=demand)
+
+
+@nb.njit(cache=True)
+def _stage(ids: np.ndarray, task: np.ndarray, state: np.ndarray, work: np.ndarray, staged: np.ndarray,
+           staged_task: np.ndarray, staged_state: np.ndarray, staged_work: np.ndarray) -> None:
+    """Keep this step's answers until the step is over: the last answer's task and state per
+    robot, and the largest work counters reported (they only grow)."""
+    for r in range(ids.shape[0]):
+        j = ids[r]
+        if not staged[j]:
+            staged[j] = True
+            staged_work[j] = 0
+        staged_task[j], staged_state[j] = task[r], state[r]
+        for t in range(N_TASKS):
+            staged_work[j, t] = max(staged_work[j, t], work[r, t])
+
+
+@nb.njit(cache=True)
+def _commit(staged: np.ndarray, staged_task: np.ndarray, staged_state: np.ndarray, staged_work: np.ndarray,
+            step: int, task: np.ndarray, state: np.ndarray, work: np.ndarray, last_report: np.ndarray) -> None:
+    """The staged step's answers into the table, in place; nothing stays staged."""
+    for j in range(staged.shape[0]):
+        if staged[j]:
+            task[j], state[j], last_report[j] = staged_task[j], staged_state[j], step
+            for t in range(N_TASKS):
+                work[j, t] = max(work[j, t], staged_work[j, t])
+            staged[j] = False
 
 
 @nb.njit(cache=True, inline="always")
