@@ -140,15 +140,13 @@ def _auction(ids: np.ndarray, r_work: np.ndarray, r_task: np.ndarray, carrying: 
     bidders = np.array([ids[r] for r in range(rows) if task[ids[r]] < 0 and not carrying[r]], np.int64)
     key = np.empty(bidders.shape[0], np.int64)
     for b in range(bidders.shape[0]):
-        experience = max(work[bidders[b], 0], work[bidders[b], 1], work[bidders[b], 2])
-        # The order the array form gave: minus the experience as uint32, which wraps, so the
-        # bidders with no experience come first and the others follow, most experienced first.
-        key[b] = (2**32 - np.int64(experience)) % 2**32
+        # Signed: numba keeps int() of a uint32 unsigned, and minus that wraps.
+        key[b] = -max(np.int64(work[bidders[b], 0]), np.int64(work[bidders[b], 1]), np.int64(work[bidders[b], 2]))
     for j in bidders[np.argsort(key, kind="mergesort")]:
-        pick, most = -1, -1
+        pick, most = -1, np.int64(-1)
         for t in range(N_TASKS):
-            if open_units[t] > 0 and int(work[j, t]) > most:
-                pick, most = t, int(work[j, t])
+            if open_units[t] > 0 and np.int64(work[j, t]) > most:
+                pick, most = t, np.int64(work[j, t])
         if pick < 0:
             break
         task[j], expires[j] = pick, step + contract_steps

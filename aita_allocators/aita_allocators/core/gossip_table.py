@@ -139,11 +139,12 @@ def _demand(work: np.ndarray, initial_0: float, initial_1: float, initial_2: flo
     over the roster (int64 sums: no overflow), the same float operations in the same order."""
     out = np.empty((work.shape[0], N_TASKS))
     for b in range(work.shape[0]):
-        w0 = w1 = w2 = 0
+        # int64 sums (numba keeps int() of a uint32 unsigned: no int() here).
+        w0 = w1 = w2 = np.int64(0)
         for j in range(work.shape[1]):
-            w0 += int(work[b, j, 0])
-            w1 += int(work[b, j, 1])
-            w2 += int(work[b, j, 2])
+            w0 += np.int64(work[b, j, 0])
+            w1 += np.int64(work[b, j, 1])
+            w2 += np.int64(work[b, j, 2])
         out[b, 0], out[b, 1], out[b, 2] = demand_of_totals(initial_0, initial_1, initial_2, grown, float(w0),
                                                            float(w1), float(w2))
     return out

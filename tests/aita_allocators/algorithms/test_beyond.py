@@ -70,17 +70,32 @@ def reports(step: int, ids, work=None, carrying=None) -> Reports:
                    carrying=np.zeros(n, bool) if carrying is None else np.asarray(carrying, bool))
 
 
-def test_the_nest_auction_awards_units_renews_and_lets_contracts_lapse(default_config) -> None:
+def auction_centre(default_config, robots: int, initial: list[float]):
+    """A nest auction's centre for ``robots`` robots and a fixed demand."""
     from aita_allocators.algorithms import create_information_centre
     from aita_allocators.core.interface import Context
     from aita_allocators.core.random import CounterRandom
     from aita_sim.config import experiment_from_mapping
 
-    data = {**default_config, "run": {**default_config["run"], "allocator": "nest_auction", "robots": 10}}
-    data["demand"] = {**data["demand"], "initial": [3.0, 0.0, 0.0], "increase": 0.0}
+    data = {**default_config, "run": {**default_config["run"], "allocator": "nest_auction", "robots": robots}}
+    data["demand"] = {**data["demand"], "initial": initial, "increase": 0.0}
     exp = experiment_from_mapping(data)
-    information_centre = create_information_centre("nest_auction", exp.allocator_params,
-                           Context(roster=10, demand=exp.demand, gone_after=1000, rng=CounterRandom(0)))
+    centre = create_information_centre("nest_auction", exp.allocator_params,
+                                       Context(roster=robots, demand=exp.demand, gone_after=1000, rng=CounterRandom(0)))
+    return centre, exp
+
+
+def test_the_most_experienced_bidder_wins_a_scarce_unit(default_config) -> None:
+    """One forage unit open, three bidders: the one with the most deliveries gets it, not the
+    one without any (the others take the processing units their forages made)."""
+    centre, _ = auction_centre(default_config, 3, [8.0, 0.0, 0.0])
+    # 7 forages delivered: foraging demand 8 - 7 = 1 unit, processing 7.
+    replies = centre.handle(reports(10, [0, 1, 2], work=[[0, 0, 0], [5, 0, 0], [2, 0, 0]]))
+    assert list(replies.task) == [1, 0, 1]
+
+
+def test_the_nest_auction_awards_units_renews_and_lets_contracts_lapse(default_config) -> None:
+    information_centre, exp = auction_centre(default_config, 10, [3.0, 0.0, 0.0])
     first = information_centre.handle(reports(10, range(10)))
     assert (first.task == 0).sum() == 3 and (first.task[first.task != 0] == -1).all()
     winners = first.robot_ids[first.task == 0]

@@ -179,7 +179,9 @@ def auction_as_arrays(ids, r_work, r_task, carrying, step, contract_steps, task,
     expires[ids[held]] = step + contract_steps
     open_units = slots - np.bincount(task[(task >= 0) & (expires >= step)], minlength=N_TASKS)[:N_TASKS]
     bidders = ids[(task[ids] < 0) & ~carrying]
-    for robot in bidders[np.argsort(-work[bidders].max(axis=1), kind="stable")]:
+    # Most experienced first (as signed numbers: minus a uint32 would wrap and put the bidders
+    # without experience first).
+    for robot in bidders[np.argsort(-work[bidders].max(axis=1).astype(np.int64), kind="stable")]:
         candidates = np.flatnonzero(open_units > 0)
         if candidates.size == 0:
             break
