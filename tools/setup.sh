@@ -62,4 +62,18 @@ if ! fresh packages "$pkg_hash" || [ ! -x "$venv/bin/aita" ]; then
   stamp packages "$pkg_hash"
 fi
 
+# 5. numba's on-disk caches of the compiled kernels. numba checks a cached kernel against its own
+# source file only: a kernel whose callees in other modules changed would run stale machine code.
+# When any of the compiled packages' sources changed, the caches go and are rebuilt on first use.
+src_hash=$(find "$root/aita_allocators/aita_allocators" "$root/aita_sim/aita_sim" -name '*.py' -print0 | sort -z \
+  | xargs -0 cat | sha256sum | cut -d' ' -f1)
+if ! fresh kernels "$src_hash"; then
+  if find "$root/aita_allocators" "$root/aita_sim" -path '*/__pycache__/*' \( -name '*.nbi' -o -name '*.nbc' \) \
+      -print -quit | grep -q .; then
+    say "sources changed: clearing numba's cached kernels"
+    find "$root/aita_allocators" "$root/aita_sim" -path '*/__pycache__/*' \( -name '*.nbi' -o -name '*.nbc' \) -delete
+  fi
+  stamp kernels "$src_hash"
+fi
+
 say "ready in $(( $(date +%s) - start )) s: $venv"
