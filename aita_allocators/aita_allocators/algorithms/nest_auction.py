@@ -121,9 +121,7 @@ def _auction(ids: np.ndarray, r_work: np.ndarray, r_task: np.ndarray, carrying: 
         excess = supply[t] - slots[t]
         if excess <= 0:
             continue
-        holders = np.array([j for j in ids if task[j] == t], np.int64)
-        keep = np.array([not carrying[r] for r in range(rows) if task[ids[r]] == t])
-        holders = holders[keep]
+        holders = np.array([ids[r] for r in range(rows) if task[ids[r]] == t and not carrying[r]], np.int64)
         # Least experienced first, then the lower id: a stable sort by id, then by work.
         holders = holders[np.argsort(holders, kind="mergesort")]
         holders = holders[np.argsort(work[holders, t], kind="mergesort")]
