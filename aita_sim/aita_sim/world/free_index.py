@@ -3,8 +3,8 @@
 A resource is free while nobody carries it and it is not fully processed; only free
 resources can be picked. The list changes only when one is picked (it leaves) or dropped (it
 comes back at its drop point, one stage on), so the world's step updates it in place instead
-of binning every resource again each step (at 2,000 resources the rebuild was a quarter of
-the world's step). Within a cell the order is arbitrary: a pick takes the nearest resource,
+of binning every resource again each step (at 2,000 resources the rebuild was over a third
+of the world's step). Within a cell the order is arbitrary: a pick takes the nearest resource,
 the lowest index on a tie, whatever order the candidates come in.
 """
 from __future__ import annotations
