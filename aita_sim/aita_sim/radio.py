@@ -15,7 +15,15 @@ import numba as nb
 import numpy as np
 
 from aita_allocators.core.interface import Inbox, Packets
-from aita_allocators.core.random import CounterRandom, Stream, other_key, robot_key, stream_key, uniform_at, uniform_of
+from aita_allocators.core.random import (
+    CounterRandom,
+    Stream,
+    other_key,
+    robot_key,
+    stream_key,
+    uniform_block,
+    uniform_of,
+)
 from aita_allocators.core.typed_config import require, sub
 
 _LOSS, _CAPACITY = int(Stream.RADIO_LOSS), int(Stream.RADIO_CAPACITY)
@@ -89,7 +97,10 @@ class Medium:
     def leg(self, step: int, robots: np.ndarray, stream: Stream) -> np.ndarray:
         """Which of the given robots' single transmissions (a report, or a reply to them)
         get through the noise."""
-        return _passes(self.rng.seed_key, int(stream), np.asarray(robots, np.int64), int(step), self.params.p_noise)
+        # The generator's compiled block directly: CounterRandom.uniform's checks cost more
+        # than the draws of a step's few reports.
+        draws = uniform_block(self.rng.seed_key, int(stream), np.asarray(robots, np.int64), int(step), 1, 0)
+        return draws[:, 0] >= self.params.p_noise
 
 
 @nb.njit(cache=True)
@@ -140,16 +151,6 @@ def _broadcast(seed_key: np.uint64, step: int, senders: np.ndarray, receivers: n
             out[r] = best
             tally[4] += 1
     return out, tally
-
-
-@nb.njit(cache=True)
-def _passes(seed_key: np.uint64, stream: int, robots: np.ndarray, step: int, p_noise: float) -> np.ndarray:
-    """Which single transmissions get through: draw 0 of (stream, robot, step) at least
-    ``p_noise`` (``CounterRandom.uniform``'s draw, without its array calls)."""
-    out = np.empty(robots.shape[0], np.bool_)
-    for b in range(robots.shape[0]):
-        out[b] = uniform_at(seed_key, stream, robots[b], step, 0, 0) >= p_noise
-    return out
 
 
 def inbox_for(delivery: Delivery, packets: Packets, robot_ids: np.ndarray) -> Inbox:

@@ -20,8 +20,9 @@ from aita_allocators.algorithms.caita import Caita, CaitaParams
 from aita_allocators.algorithms.information_centre import CentreView, Replies, Reports
 from aita_allocators.core.demand import demand_from_work, demand_of_totals, growth
 from aita_allocators.core.interface import Context
+from aita_allocators.core.simple_states import state_of
 from aita_allocators.core.typed_config import require, sub
-from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, State
+from aita_allocators.core.vocabulary import N_TASKS, NO_TASK
 
 
 @dataclass(frozen=True)
@@ -77,13 +78,9 @@ class AuctionCentre:
                                 np.asarray(reports.carrying, np.bool_), step, self.params.contract_steps, self.task,
                                 self.expires, self.work, self.last_report, float(initial[0]), float(initial[1]),
                                 float(initial[2]), growth(self.context.demand, step))
-        state = _STATE_OF_TASK[task.astype(np.int64) + 1]
+        state = state_of(task)  # a contract's holder works, everyone else rests
         return Replies(robot_ids=ids, task=task, state=state, potential=np.zeros((ids.shape[0], N_TASKS), np.int16),
                        demand=np.repeat(demand[None, :], ids.shape[0], axis=0))
-
-
-# The reply's state per task (NO_TASK first): a contract's holder works, everyone else rests.
-_STATE_OF_TASK = np.array([State.RESTING] + [State.CORE_WORKER] * N_TASKS, np.int8)
 
 
 @nb.njit(cache=True)

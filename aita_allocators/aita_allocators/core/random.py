@@ -107,8 +107,8 @@ _U64 = _nb.uint64
 
 @_nb.njit(cache=True, inline="always")
 def _mix_scalar(x: np.uint64) -> np.uint64:
-    x = (x ^ (x >> _U64(30))) * _U64(0xBF58476D1CE4E5B9)
-    x = (x ^ (x >> _U64(27))) * _U64(0x94D049BB133111EB)
+    x = (x ^ (x >> _U64(30))) * _MIX1
+    x = (x ^ (x >> _U64(27))) * _MIX2
     return x ^ (x >> _U64(31))
 
 
@@ -117,26 +117,26 @@ def stream_key(seed_key: np.uint64, stream: int, step: int) -> np.uint64:
     """The part of a draw's key shared by every robot at one (stream, step); a key is this
     XOR :func:`robot_key` XOR :func:`other_key` (XOR commutes, so loops over many pairs
     compute each part once)."""
-    return _U64(seed_key) ^ (_U64(stream) * _U64(0xD6E8FEB86659FD93)) ^ (_U64(step) * _U64(0xE7037ED1A0B428DB))
+    return _U64(seed_key) ^ (_U64(stream) * _K_STREAM) ^ (_U64(step) * _K_STEP)
 
 
 @_nb.njit(cache=True, inline="always")
 def robot_key(robot: int) -> np.uint64:
     """A robot's part of a draw's key."""
-    return _U64(robot) * _U64(0xA0761D6478BD642F)
+    return _U64(robot) * _K_ROBOT
 
 
 @_nb.njit(cache=True, inline="always")
 def other_key(other: int) -> np.uint64:
     """The second id's part of a draw's key (a receiver, a salt)."""
-    return _U64(other) * _U64(0x589965CC75374CC3)
+    return _U64(other) * _K_OTHER
 
 
 @_nb.njit(cache=True, inline="always")
 def uniform_of(key: np.uint64, index: int) -> float:
     """Draw ``index`` of a whole key, as a uniform in [0, 1). Branch-free, so a loop of
     these over many keys compiles to vector instructions."""
-    word = _mix_scalar(_mix_scalar(key ^ (_U64(index) * _U64(0x8EBC6AF09C88C6E3))) + _U64(0x9E3779B97F4A7C15))
+    word = _mix_scalar(_mix_scalar(key ^ (_U64(index) * _K_INDEX)) + _GOLDEN)
     return float(word >> _U64(11)) * (1.0 / 9007199254740992.0)
 
 

@@ -160,6 +160,7 @@ class ColumnSerializer:
         begin, end = start[:-1].tolist(), (start[:-1] + sizes).tolist()
         return [view[begin[i]:end[i]] for i in range(n)]
 
+
 def _aligned(pos: Any, size: int) -> Any:
     """``pos`` (a number or an array) rounded up to where CDR puts an element of ``size`` bytes."""
     align = min(size, 8)

@@ -10,21 +10,32 @@ DENSE_LIMIT = 64
 
 
 @nb.njit(cache=True)
+def grid_of(reach: float, half_w: float, half_h: float, count: int) -> tuple[float, int, int]:
+    """A grid over the arena for ``count`` points: cell width (at least ``reach``, so a
+    query looks at adjacent cells only, and no smaller than one point per cell on average, so a
+    sparse crowd does not cost a huge, empty grid), cells across, cells down."""
+    width = max(reach, np.sqrt(4 * half_w * half_h / max(count, 1)))
+    return width, int(2 * half_w / width) + 1, int(2 * half_h / width) + 1
+
+
+@nb.njit(cache=True, inline="always")
+def cell_of(x: float, y: float, half_w: float, half_h: float, width: float, nx: int, ny: int) -> tuple[int, int]:
+    """The cell (column, row) of a point, clamped to the grid."""
+    return min(max(int((x + half_w) / width), 0), nx - 1), min(max(int((y + half_h) / width), 0), ny - 1)
+
+
+@nb.njit(cache=True)
 def cell_list(pos: np.ndarray, members: np.ndarray, cell: float, half_w: float, half_h: float
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, int, float]:
     """Chains of ``members`` per grid cell: head[cell] -> first member row, nxt[row] -> next.
-    Cells are at least ``cell`` wide (queries look at adjacent cells only) and no smaller than
-    one member per cell on average (a sparse crowd must not cost a huge, empty grid)."""
-    cell = max(cell, np.sqrt(4 * half_w * half_h / max(members.shape[0], 1)))
-    nx = int(2 * half_w / cell) + 1
-    ny = int(2 * half_h / cell) + 1
+    The grid is :func:`grid_of`'s for cells at least ``cell`` wide."""
+    cell, nx, ny = grid_of(cell, half_w, half_h, members.shape[0])
     head = np.full(nx * ny, -1, np.int64)
     nxt = np.full(members.shape[0], -1, np.int64)
     cells = np.empty(members.shape[0], np.int64)
     for row in range(members.shape[0] - 1, -1, -1):
         p = members[row]
-        cx = min(max(int((pos[p, 0] + half_w) / cell), 0), nx - 1)
-        cy = min(max(int((pos[p, 1] + half_h) / cell), 0), ny - 1)
+        cx, cy = cell_of(pos[p, 0], pos[p, 1], half_w, half_h, cell, nx, ny)
         c = cx * ny + cy
         cells[row] = c
         nxt[row] = head[c]

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
+from aita_sim.world.cells import cell_of, grid_of
+
 NOT_LISTED = -1
 
 
@@ -30,11 +32,10 @@ class FreeIndex:
     @classmethod
     def build(cls, res_pos: np.ndarray, res_stage: np.ndarray, res_carrier: np.ndarray, processed: int,
               reach: float, half_w: float, half_h: float) -> FreeIndex:
-        """Every free resource listed. Cells are at least ``reach`` wide (a query looks at the
-        adjacent cells only) and no smaller than one resource per cell on average."""
+        """Every free resource listed, on :func:`~aita_sim.world.cells.grid_of`'s grid for
+        all resources with cells at least ``reach`` wide."""
         m = res_pos.shape[0]
-        width = max(reach, float(np.sqrt(4 * half_w * half_h / max(m, 1))))
-        nx, ny = int(2 * half_w / width) + 1, int(2 * half_h / width) + 1
+        width, nx, ny = grid_of(reach, half_w, half_h, m)
         index = cls(head=np.full(nx * ny, -1, np.int64), nxt=np.full(m, -1, np.int64), prev=np.full(m, -1, np.int64),
                     cell=np.full(m, NOT_LISTED, np.int64), grid=np.array([width, nx, ny, half_w, half_h]))
         index.refill(res_pos, res_stage, res_carrier, processed)
@@ -49,8 +50,7 @@ class FreeIndex:
 @nb.njit(cache=True, inline="always")
 def cell_at(x: float, y: float, grid: np.ndarray) -> tuple[int, int]:
     """The grid cell (column, row) of a point, clamped to the grid."""
-    width, nx, ny, half_w, half_h = grid[0], int(grid[1]), int(grid[2]), grid[3], grid[4]
-    return min(max(int((x + half_w) / width), 0), nx - 1), min(max(int((y + half_h) / width), 0), ny - 1)
+    return cell_of(x, y, grid[3], grid[4], grid[0], int(grid[1]), int(grid[2]))
 
 
 @nb.njit(cache=True)
