@@ -120,6 +120,11 @@ record:
   # In-process engine: steps whose messages are kept and then serialised and written together
   # (faster than one at a time; the bag's bytes are the same).
   batch_steps: 100
+  # In-process engine: who serialises and writes the batches. "process": a writer process of
+  # its own, beside the stepping (measured on two cores: a recorded run steps at 54-66 % of its
+  # unrecorded speed, against 35-48 % inline); "inline": the stepping process itself, between
+  # steps (what `aita sweep` uses: its workers already fill the cores). The bag is the same.
+  writer: process
 
 ros:
   # Robot processes per host in the ROS engine, the host's robots spread evenly over them (a

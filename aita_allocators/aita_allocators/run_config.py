@@ -53,11 +53,13 @@ class RecordParams:
     status_every: int
     snapshot_every: int
     batch_steps: int
+    writer: str  # in-process engine: "process" (a writer process of its own) or "inline"
 
     def validate(self, prefix: str) -> None:
         require(self.status_every >= 1, sub(prefix, "status_every"), "must be >= 1 step")
         require(self.snapshot_every >= 1, sub(prefix, "snapshot_every"), "must be >= 1 step")
         require(self.batch_steps >= 1, sub(prefix, "batch_steps"), "must be >= 1 step")
+        require(self.writer in ("process", "inline"), sub(prefix, "writer"), "must be process or inline")
 
 
 @dataclass(frozen=True)

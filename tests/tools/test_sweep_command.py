@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 from aita_allocators.core.typed_config import ConfigError
 from aita_sim.sweep import expand
@@ -54,6 +55,9 @@ def test_a_sweep_runs_on_a_local_dask_cluster_reports_a_failure_and_resumes(tmp_
     assert len(ok) == 4 and len(failed) == 2
     assert all("could not place the robots" in r["error"] for r in failed)
     assert {r["allocator"] for r in ok} == {"daita", "rnd"} and all(r["steps"] == "120" for r in ok)
+    # The workers fill the cores: each run writes its own bag, without a writer process.
+    run_config = yaml.safe_load((out / "runs" / ok[0]["name"] / "config.yaml").read_text())
+    assert run_config["record"]["writer"] == "inline"
     done = out / "runs" / ok[0]["name"] / "summary.json"
     stamp = done.stat().st_mtime_ns
     again = sweep(str(config), "--out", str(out), "--workers", "2", "--only=-r5-")

@@ -76,8 +76,10 @@ def measure_recorded(robots: int, allocator: str, steps: int, overrides: tuple[s
     """Steps per second of the in-process engine writing its bag as a run does (statuses every
     ``record.status_every`` steps), beside the same steps unrecorded: the share recording keeps.
 
-    The two runs (same config and seed) advance in turns, ``record.batch_steps`` steps at a
-    time, so that the host's speed, which drifts on a shared machine, is the same for both."""
+    The two runs (same config and seed) advance in turns, a quarter of the steps at a time
+    (at least ``record.batch_steps``), so that the host's speed, which drifts on a shared
+    machine, is the same for both. A recorded turn ends when its last batch is in the bag:
+    a writer process's work counts where it is not done beside the stepping."""
     import tempfile
 
     from aita_sim.engine.inproc import Simulation
@@ -88,9 +90,10 @@ def measure_recorded(robots: int, allocator: str, steps: int, overrides: tuple[s
     for _ in range(min(50, steps)):
         plain.step()
         recorded_sim.step()
-    block = max(1, exp.record.batch_steps)
+    block = max(exp.record.batch_steps, steps // 4, 1)
     plain_wall = recorded_wall = 0.0
     with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp, StepRecorder(Path(tmp) / "bag", exp) as recorder:
+        recorder.drain()  # the writer up and its bag open
         for done in range(0, steps, block):
             turn = min(block, steps - done)
             started = time.perf_counter()
@@ -100,13 +103,13 @@ def measure_recorded(robots: int, allocator: str, steps: int, overrides: tuple[s
             started = time.perf_counter()
             for _ in range(turn):
                 recorded_sim.step(recorder)
-            # The batch's writes count; closing the bag does not (a fixed ~0.2 s, its
+            # The turn's writes count; closing the bag does not (a fixed ~0.2 s, its
             # metadata, whatever the run's length).
-            recorder.flush()
+            recorder.drain()
             recorded_wall += time.perf_counter() - started
     recorded, unrecorded = steps / recorded_wall, steps / plain_wall
     row = {"engine": "inproc", "robots": robots, "allocator": allocator, "steps": steps, "recorded": True,
-           "status_every": exp.record.status_every, "steps_per_s": round(recorded, 1),
+           "status_every": exp.record.status_every, "writer": exp.record.writer, "steps_per_s": round(recorded, 1),
            "unrecorded_steps_per_s": round(unrecorded, 1), "recorded_share": round(recorded / unrecorded, 3)}
     return _with_overrides(row, overrides)
 

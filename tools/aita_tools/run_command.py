@@ -48,8 +48,12 @@ def main(args: argparse.Namespace) -> int:
         try:
             if args.engine == "inproc":
                 from aita_sim.engine import inproc
+                from aita_sim.recording.writer_process import RecordingError
 
-                wall = inproc.run(exp, bag, progress=not args.quiet).wall_s
+                try:
+                    wall = inproc.run(exp, bag, progress=not args.quiet).wall_s
+                except RecordingError as error:
+                    raise UserError(f"{out}: {error}") from None
             else:
                 from aita_tools.launcher import run_ros
 

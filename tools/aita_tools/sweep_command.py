@@ -29,6 +29,11 @@ from aita_tools import config_files
 from aita_tools.errors import UserError
 from aita_tools.paths import config_path
 
+# A sweep's runs write their bags in their own process: the workers fill the cores, and a
+# writer process beside each run competes with the other runs (15 runs of 30,000 steps, two
+# workers: 61-78 s with writer processes against 47-73 inline). ``--set`` may still choose one.
+SWEEP_WRITER = "record.writer=inline"
+
 COLUMNS = ["name", "label", "allocator", "robots", "seed", "status", "completion_step", "processed",
            "mean_squared_error", "mean_squared_error_10", "total_distance_m", "task_switches_mean",
            "activity_changes_mean", "perception_error_mean", "steps",
@@ -152,7 +157,7 @@ def main(args: argparse.Namespace) -> int:
     from aita_sim.sweep import expand, point_config, validate
 
     path = config_path(args.config)
-    base = config_files.apply_overrides(config_files.load(path), args.set)
+    base = config_files.apply_overrides(config_files.load(path), [SWEEP_WRITER, *args.set])
     try:
         points = expand(base)
         if args.only:

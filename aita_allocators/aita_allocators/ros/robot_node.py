@@ -214,6 +214,7 @@ class RobotGroup:
         # robot's steps, and a first step that compiles could take longer than it allows.
         warm_up.allocator(exp.run.allocator, exp.allocator_params, host.allocator.context)
         rows_problem(status_rows.empty(), self.roster, 0)
+        status_rows.warm_up()
         subscribe_sealed(host, WorldSensing, graph.SENSING, self._on_sensing, qos.LOCKSTEP, key, self.rejected)
         if self.talks:
             subscribe_sealed(host, RadioDelivery, graph.DELIVERY, self._on_delivery, qos.LOCKSTEP, key, self.rejected)

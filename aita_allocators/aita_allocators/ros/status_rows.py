@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, fields
 
+import numba as nb
 import numpy as np
 
 from aita_allocators.core.interface import Decision, Packets
@@ -73,11 +74,10 @@ def table(robots: np.ndarray, live: np.ndarray, decision: Decision, packets: Pac
     r = robots.shape[0]
     data = np.zeros((r, DATA_SLOTS))
     if len(packets):
-        known = packets.heard >= 0
-        count = known.sum(axis=1).astype(np.int64)
-        ids = np.nonzero(known)[1].astype(np.int64)
-        tasks, states = packets.task[known], packets.state[known]
-        known_work, heard = packets.work[known], packets.heard[known]
+        # One layout and type of each, so that the kernel compiled by :func:`warm_up` serves.
+        count, ids, tasks, states, known_work, heard = _known_entries(
+            np.ascontiguousarray(packets.heard, np.int64), np.ascontiguousarray(packets.task, np.int8),
+            np.ascontiguousarray(packets.state, np.int8), np.ascontiguousarray(packets.work, np.uint32))
         data[:, :packets.data.shape[1]] = packets.data
     else:
         count = np.zeros(r, np.int64)
@@ -95,6 +95,39 @@ def table(robots: np.ndarray, live: np.ndarray, decision: Decision, packets: Pac
                        known_states=np.asarray(states, np.int8),
                        known_work=np.asarray(known_work, np.uint32).reshape(-1, N_TASKS),
                        known_heard_step=np.asarray(heard, np.int64))
+
+
+@nb.njit(cache=True)
+def _known_entries(heard: np.ndarray, task: np.ndarray, state: np.ndarray,
+                   work: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The gossip entries of packets (each row's robots heard of, ``heard >= 0``), row after
+    row: per row their count, then each entry's robot, task, state, work and step heard.
+    One pass where the masks and gathers cost ~20 numpy calls (~60 us at 40 robots)."""
+    rows, roster = heard.shape
+    count = np.zeros(rows, np.int64)
+    for i in range(rows):
+        for j in range(roster):
+            if heard[i, j] >= 0:
+                count[i] += 1
+    k = int(count.sum())
+    ids, heard_step = np.empty(k, np.int64), np.empty(k, np.int64)
+    tasks, states = np.empty(k, np.int8), np.empty(k, np.int8)
+    known_work = np.empty((k, work.shape[2]), np.uint32)
+    at = 0
+    for i in range(rows):
+        for j in range(roster):
+            if heard[i, j] >= 0:
+                ids[at], heard_step[at] = j, heard[i, j]
+                tasks[at], states[at] = task[i, j], state[i, j]
+                known_work[at] = work[i, j]
+                at += 1
+    return count, ids, tasks, states, known_work, heard_step
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) what :func:`table` runs, before a lock step."""
+    _known_entries(np.array([[-1, 2]], np.int64), np.zeros((1, 2), np.int8), np.zeros((1, 2), np.int8),
+                   np.zeros((1, 2, N_TASKS), np.uint32))
 
 
 def empty() -> StatusTable:

@@ -23,6 +23,7 @@ from aita_sim.radio import RadioCounts
 from aita_sim.recording.bag import typestore
 from aita_sim.recording.cdr_columns import ColumnSerializer
 from aita_sim.recording.messages import stamp_ns
+from aita_sim.recording.step_batch import SnapshotValues, snapshot_values
 from aita_sim.world.model import WorldState
 
 _NO_SEAL = np.zeros(32, np.uint8)
@@ -42,7 +43,7 @@ class Serializer:
 
     def __init__(self) -> None:
         store = _store()
-        self._store = store
+        self.store = store  # the bag's types (also for whoever serialises beside these)
         types = store.types
         self._time = types["builtin_interfaces/msg/Time"]
         self._snapshot = types["aita_msgs/msg/WorldSnapshot"]
@@ -60,23 +61,38 @@ class Serializer:
         """True (or the nest's) demand and supply, each row (step, demand, supply, processed)."""
         if not rows:
             return []
-        steps = [row[0] for row in rows]
-        sec, nanosec = _stamps(steps, dt)
-        return self._demand_supply.serialize(len(rows), {
-            "step": steps, "seal": _NO_SEAL, "stamp.sec": sec, "stamp.nanosec": nanosec,
-            "demand": np.array([row[1] for row in rows], np.float64).reshape(len(rows), -1),
-            "supply": np.array([row[2] for row in rows]).reshape(len(rows), -1),
-            "processed": [int(row[3]) for row in rows]})
+        return self.demand_supplies_of(np.array([row[0] for row in rows], np.int64),
+                                       np.array([row[1] for row in rows], np.float64).reshape(len(rows), -1),
+                                       np.array([row[2] for row in rows]).reshape(len(rows), -1),
+                                       np.array([int(row[3]) for row in rows], np.int64), dt)
+
+    def demand_supplies_of(self, steps: np.ndarray, demand: np.ndarray, supply: np.ndarray, processed: np.ndarray,
+                           dt: float) -> list[memoryview]:
+        """True (or the nest's) demand and supply of ``steps`` (demand and supply [n, 3])."""
+        if not len(steps):
+            return []
+        step_list = steps.tolist()
+        sec, nanosec = _stamps(step_list, dt)
+        return self._demand_supply.serialize(len(step_list), {
+            "step": steps, "seal": _NO_SEAL, "stamp.sec": sec, "stamp.nanosec": nanosec, "demand": demand,
+            "supply": supply, "processed": processed})
 
     def radio_stats_of(self, rows: Sequence[tuple[int, RadioCounts]]) -> list[memoryview]:
         """The radio's counters, each row (step, counts)."""
         if not rows:
             return []
-        counts = np.array([(step, c.sent, c.lost, c.out_of_range, c.dropped_capacity, c.delivered)
-                           for step, c in rows], np.int64)
-        return self._radio_stats.serialize(len(rows), {
-            "step": counts[:, 0], "seal": _NO_SEAL, "sent": counts[:, 1], "lost": counts[:, 2],
-            "out_of_range": counts[:, 3], "dropped_capacity": counts[:, 4], "delivered": counts[:, 5]})
+        counts = np.array([(c.sent, c.lost, c.out_of_range, c.dropped_capacity, c.delivered) for _, c in rows],
+                          np.int64)
+        return self.radio_stats_rows(np.array([step for step, _ in rows], np.int64), counts)
+
+    def radio_stats_rows(self, steps: np.ndarray, counts: np.ndarray) -> list[memoryview]:
+        """The radio's counters of ``steps``, ``counts`` [n, 5]: sent, lost, out of range,
+        dropped for capacity, delivered."""
+        if not len(steps):
+            return []
+        return self._radio_stats.serialize(len(steps), {
+            "step": steps, "seal": _NO_SEAL, "sent": counts[:, 0], "lost": counts[:, 1],
+            "out_of_range": counts[:, 2], "dropped_capacity": counts[:, 3], "delivered": counts[:, 4]})
 
     def clock(self, step: int, dt: float) -> bytes:
         """/clock at a step."""
@@ -92,18 +108,15 @@ class Serializer:
 
     def snapshot(self, world: WorldState, dt: float) -> tuple[Any, bytes]:
         """The world's WorldSnapshot now (as :func:`aita_sim.recording.messages.snapshot`
-        builds it) and its bytes; the message serves the viewers' topics built from it."""
-        sec, nanosec = divmod(stamp_ns(world.step, dt), 1_000_000_000)
-        msg = self._snapshot(
-            step=world.step, seal=_NO_SEAL, stamp=self._time(sec=sec, nanosec=nanosec),
-            robot_x=world.pos[:, 0].astype(np.float32), robot_y=world.pos[:, 1].astype(np.float32),
-            robot_theta=world.heading.astype(np.float32), robot_task=world.task.astype(np.int8),
-            robot_state=world.state.astype(np.uint8), robot_carrying=world.carrying >= 0,
-            robot_active=world.active & ~world.failed, robot_distance=world.distance.astype(np.float32),
-            robot_activity_changes=world.activity_changes.astype(np.uint32),
-            robot_task_changes=world.task_changes.astype(np.uint32), resource_x=world.res_pos[:, 0].astype(np.float32),
-            resource_y=world.res_pos[:, 1].astype(np.float32), resource_stage=world.res_stage.astype(np.uint8))
-        return msg, bytes(self._store.serialize_cdr(msg, "aita_msgs/msg/WorldSnapshot"))
+        builds it) and its bytes."""
+        return self.snapshot_of(world.step, snapshot_values(world), dt)
+
+    def snapshot_of(self, step: int, values: SnapshotValues, dt: float) -> tuple[Any, bytes]:
+        """The WorldSnapshot of ``step`` with these arrays, and its bytes; the message serves
+        the viewers' topics built from it."""
+        sec, nanosec = divmod(stamp_ns(step, dt), 1_000_000_000)
+        msg = self._snapshot(step=step, seal=_NO_SEAL, stamp=self._time(sec=sec, nanosec=nanosec), **values)
+        return msg, bytes(self.store.serialize_cdr(msg, "aita_msgs/msg/WorldSnapshot"))
 
     def statuses(self, rows: StatusTable, step: int | np.ndarray) -> list[tuple[int, memoryview]]:
         """Every row as its robot's RobotStatus of ``step`` (one for all, or each row's):

@@ -64,24 +64,33 @@ class Scene:
         if len(self.poses.poses) != len(x):
             self._grow(len(x))
         self.poses.header.stamp = messages.sim_time(step, dt)
-        working = is_working(np.asarray(state)) & (np.asarray(task) >= 0)
-        half = np.asarray(theta, np.float64) / 2
         shown = 0
-        for i, (px, py, qz, qw, t, w, a) in enumerate(zip(np.asarray(x, np.float64).tolist(),
-                                                            np.asarray(y, np.float64).tolist(), np.sin(half).tolist(),
-                                                            np.cos(half).tolist(), np.asarray(task).tolist(),
-                                                            working.tolist(), np.asarray(active, bool).tolist())):
+        for i, (px, py, qz, qw, colour, drawn) in enumerate(robot_drawing(x, y, theta, task, state, active)):
             pose = self.poses.poses[i]
             pose.position.x, pose.position.y = px, py
             pose.orientation.z, pose.orientation.w = qz, qw
-            if a:  # robots out of the arena are not drawn
-                point, colour = self._points[shown], self._colours[shown]
+            if drawn:
+                point, marker_colour = self._points[shown], self._colours[shown]
                 point.x, point.y = px, py
-                colour.r, colour.g, colour.b = robot_rgb(int(t), bool(w))
+                marker_colour.r, marker_colour.g, marker_colour.b = colour
                 shown += 1
         self.robots.points = self._points[:shown]
         self.robots.colors = self._colours[:shown]
         return self.poses, self.markers
+
+
+RobotDrawing = tuple[float, float, float, float, tuple[float, float, float], bool]
+
+
+def robot_drawing(x: np.ndarray, y: np.ndarray, theta: np.ndarray, task: np.ndarray, state: np.ndarray,
+                  active: np.ndarray) -> list[RobotDrawing]:
+    """Per robot: its position, its heading as a quaternion's z and w, its disc's colour (its
+    task's while it works) and whether it is drawn (robots out of the arena are not)."""
+    working = is_working(np.asarray(state)) & (np.asarray(task) >= 0)
+    half = np.asarray(theta, np.float64) / 2
+    return [(px, py, qz, qw, robot_rgb(int(t), bool(w)), a) for px, py, qz, qw, t, w, a in zip(
+        np.asarray(x, np.float64).tolist(), np.asarray(y, np.float64).tolist(), np.sin(half).tolist(),
+        np.cos(half).tolist(), np.asarray(task).tolist(), working.tolist(), np.asarray(active, bool).tolist())]
 
 
 # A resource point: x, y, z and the packed colour as float32, then its stage.
@@ -101,14 +110,20 @@ def _packed(colour: str) -> int:
 _STAGE_RGB = np.array([_packed(c) for c in STAGE_COLOURS], np.uint32)
 
 
-def resource_cloud(step: int, dt: float, x: np.ndarray, y: np.ndarray, stage: np.ndarray) -> PointCloud2:
-    """The resources at ``step`` as one point cloud, each point coloured by its stage."""
+def resource_points(x: np.ndarray, y: np.ndarray, stage: np.ndarray) -> np.ndarray:
+    """The resources as the cloud's points (x, y, z, packed colour of its stage, stage)."""
     stage = np.asarray(stage, np.uint8)
     points = np.zeros(stage.shape[0], _POINT)
     points["x"], points["y"], points["stage"] = x, y, stage
     points["rgb"] = _STAGE_RGB[stage]
-    cloud = PointCloud2(height=1, width=stage.shape[0], fields=_FIELDS, is_bigendian=False,
-                        point_step=_POINT.itemsize, row_step=_POINT.itemsize * stage.shape[0], is_dense=True)
+    return points
+
+
+def resource_cloud(step: int, dt: float, x: np.ndarray, y: np.ndarray, stage: np.ndarray) -> PointCloud2:
+    """The resources at ``step`` as one point cloud, each point coloured by its stage."""
+    points = resource_points(x, y, stage)
+    cloud = PointCloud2(height=1, width=points.shape[0], fields=_FIELDS, is_bigendian=False,
+                        point_step=_POINT.itemsize, row_step=_POINT.itemsize * points.shape[0], is_dense=True)
     cloud.header.frame_id = FRAME
     cloud.header.stamp = messages.sim_time(step, dt)
     cloud.data = points.tobytes()
