@@ -31,7 +31,7 @@ from aita_tools.paths import config_path
 
 # A sweep's runs write their bags in their own process: the workers fill the cores, and a
 # writer process beside each run competes with the other runs (15 runs of 30,000 steps, two
-# workers: 61-78 s with writer processes against 47-73 inline). ``--set`` may still choose one.
+# workers: 61-99 s with writer processes against 47-80 inline). ``--set`` may still choose one.
 SWEEP_WRITER = "record.writer=inline"
 
 COLUMNS = ["name", "label", "allocator", "robots", "seed", "status", "completion_step", "processed",

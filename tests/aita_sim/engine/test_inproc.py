@@ -67,6 +67,8 @@ def test_same_config_and_seed_give_identical_bag_content(tmp_path, experiment) -
     a, _ = run_to(tmp_path / "a", exp)
     b, _ = run_to(tmp_path / "b", exp)
     assert _digest(a) == _digest(b)
+    # The same file, too: every message's padding is written as zeros.
+    assert next(a.glob("*.mcap")).read_bytes() == next(b.glob("*.mcap")).read_bytes()
     other = experiment("run.robots=15", "run.max_steps=400", "run.target_processed=null", seed=1)
     c, _ = run_to(tmp_path / "c", other)
     assert _digest(c) != _digest(a)
