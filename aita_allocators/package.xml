@@ -12,6 +12,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>rosidl_parser</exec_depend>
   <exec_depend>aita_msgs</exec_depend>
 
   <test_depend>python3-pytest</test_depend>

@@ -19,7 +19,7 @@ ORDER = ("aita_msgs", "aita_allocators", "aita_sim", "aita_nest", "aita_tools")
 FOLDERS = {"aita_allocators": ROOT / "aita_allocators", "aita_sim": ROOT / "aita_sim",
            "aita_nest": ROOT / "aita_nest", "aita_tools": ROOT / "tools"}
 ROS = {"rclpy", "aita_msgs", "std_msgs", "geometry_msgs", "visualization_msgs", "sensor_msgs", "rosgraph_msgs",
-       "builtin_interfaces", "rcl_interfaces", "ament_index_python", "rosidl_runtime_py"}
+       "builtin_interfaces", "rcl_interfaces", "ament_index_python", "rosidl_runtime_py", "rosidl_parser"}
 # Third-party imports: (rosdep key in package.xml, PyPI distribution in setup.py).
 THIRD_PARTY = {"numpy": ("python3-numpy", "numpy"), "numba": ("python3-numba", "numba"),
                "yaml": ("python3-yaml", "pyyaml"), "rosbags": ("python3-rosbags", "rosbags"),

@@ -72,6 +72,7 @@ class RecorderNode(Node):
             self.final_topics.append((graph.RADIO_STATS, -1))
         self.closing: Any = None
         self.statuses_cls = message_class(graph.STATUSES_TYPE)
+        self.rows_reader = status_rows.RowsReader(self.statuses_cls)
         self.roster = exp.run.robots
         self.duplicate_window = exp.ros.duplicate_window
         self.rejected = Rejections(self.get_logger())
@@ -180,15 +181,11 @@ class RecorderNode(Node):
         step = step_of(data)
         if self.closed or step % self.status_every:
             return
-        from rclpy.serialization import deserialize_message
-
         try:
-            rows = status_rows.table_of(deserialize_message(data, self.statuses_cls).statuses)
+            _, rows = self.rows_reader.read(data)
             problem = rows_problem(rows, self.roster, step)
         except MalformedRows as error:
             problem = str(error)
-        except Exception:  # noqa: BLE001 - malformed CDR
-            problem = "malformed CDR"
         if problem is not None:
             self.rejected.drop(graph.STATUSES, problem)
             return

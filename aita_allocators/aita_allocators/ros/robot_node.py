@@ -217,7 +217,10 @@ class RobotGroup:
         status_rows.warm_up()
         subscribe_sealed(host, WorldSensing, graph.SENSING, self._on_sensing, qos.LOCKSTEP, key, self.rejected)
         if self.talks:
-            subscribe_sealed(host, RadioDelivery, graph.DELIVERY, self._on_delivery, qos.LOCKSTEP, key, self.rejected)
+            # Raw: the delivered rows are read from the bytes (rclpy's message classes cost ~6x as much).
+            self.delivery_reader = status_rows.RowsReader(RadioDelivery)
+            subscribe_sealed(host, RadioDelivery, graph.DELIVERY, self._on_delivery, qos.LOCKSTEP, key, self.rejected,
+                             raw=True)
         self._ready_timer = host.create_timer(0.05, self._check_ready)
 
     def _check_ready(self) -> None:
@@ -285,13 +288,14 @@ class RobotGroup:
         for node, seen in zip(self.nodes, convert.sensed_rows(msg, self.robots)):
             node.take_sensing(seen)
 
-    def _on_delivery(self, msg: RadioDelivery) -> None:
+    def _on_delivery(self, data: bytes) -> None:
         try:
-            rows = status_rows.table_of(msg.statuses)
+            leaves, rows = self.delivery_reader.read(data)
         except MalformedRows as error:
             self.rejected.drop(graph.DELIVERY, str(error))
             return
-        packet = np.asarray(msg.packet, np.int64)
+        step = int(leaves["step"][0])
+        packet = leaves["packet"].astype(np.int64)
         problem = delivery_problem(packet, len(rows), self.roster)
         if problem is None:
             # Only the broadcasts this process's robots received are read (and checked): the
@@ -300,13 +304,13 @@ class RobotGroup:
             used = np.unique(received[received >= 0])
             rows = status_rows.take(rows, used)
             # The broadcasts were sent at the step before the delivery's.
-            problem = rows_problem(rows, self.roster, int(msg.step) - 1)
+            problem = rows_problem(rows, self.roster, step - 1)
         if problem is not None:
             self.rejected.drop(graph.DELIVERY, problem)
             return
         packets = status_rows.packets_of(rows, self.roster, self.host.allocator.data_width)
         for node, row in zip(self.nodes, np.searchsorted(used, received).tolist()):
-            node.take_packet(int(msg.step), packets.row(row) if packet[node.robot] >= 0 else None)
+            node.take_packet(step, packets.row(row) if packet[node.robot] >= 0 else None)
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,9 @@ row the bag's ``RobotStatus`` (:mod:`aita_sim.recording.cdr`).
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, fields
+from typing import Any
 
 import numba as nb
 import numpy as np
@@ -183,32 +185,66 @@ def rows_message(rows: StatusTable) -> StatusRows:
 def table_of(msg: StatusRows) -> StatusTable:
     """The table of a ``StatusRows`` message (raises :class:`MalformedRows` when its arrays'
     lengths do not agree)."""
-    r = len(msg.robot_id)
-    if any(len(v) != r for v in (msg.live, msg.task, msg.state, msg.go_home, msg.x, msg.y, msg.theta, msg.carrying,
-                                 msg.known_count)):
+    return table_from_arrays({name: np.asarray(getattr(msg, name)) for name in _ROW_FIELDS + _ENTRY_FIELDS})
+
+
+_ROW_FIELDS = ("robot_id", "live", "task", "state", "go_home", "x", "y", "theta", "carrying", "work_done",
+               "demand_belief", "allocator_data", "known_count")
+_ENTRY_FIELDS = ("known_ids", "known_tasks", "known_states", "known_work", "known_heard_step")
+
+
+def table_from_arrays(a: Mapping[str, np.ndarray]) -> StatusTable:
+    """The table of a ``StatusRows`` message's arrays, by field name (new arrays; raises
+    :class:`MalformedRows` when their lengths do not agree)."""
+    r = len(a["robot_id"])
+    if any(len(a[name]) != r for name in ("live", "task", "state", "go_home", "x", "y", "theta", "carrying",
+                                          "known_count")):
         raise MalformedRows("row arrays of different lengths")
-    if len(msg.work_done) != N_TASKS * r or len(msg.demand_belief) != N_TASKS * r \
-            or len(msg.allocator_data) != DATA_SLOTS * r:
+    if len(a["work_done"]) != N_TASKS * r or len(a["demand_belief"]) != N_TASKS * r \
+            or len(a["allocator_data"]) != DATA_SLOTS * r:
         raise MalformedRows("work, belief or data arrays of the wrong length")
-    count = np.asarray(msg.known_count, np.int64)
+    count = a["known_count"].astype(np.int64)
     k = int(count.sum())
-    if any(len(v) != k for v in (msg.known_ids, msg.known_tasks, msg.known_states, msg.known_heard_step)) \
-            or len(msg.known_work) != N_TASKS * k:
+    if any(len(a[name]) != k for name in ("known_ids", "known_tasks", "known_states", "known_heard_step")) \
+            or len(a["known_work"]) != N_TASKS * k:
         raise MalformedRows("gossip arrays of different lengths")
-    return StatusTable(robot_id=np.asarray(msg.robot_id, np.int64), live=np.asarray(msg.live, bool),
-                       task=np.asarray(msg.task, np.int8), state=np.asarray(msg.state, np.uint8).astype(np.int8),
-                       go_home=np.asarray(msg.go_home, bool), pose=np.stack([np.asarray(msg.x, np.float64),
-                                                                        np.asarray(msg.y, np.float64),
-                                                                        np.asarray(msg.theta, np.float64)], axis=1),
-                       carrying=np.asarray(msg.carrying, bool),
-                       work_done=np.asarray(msg.work_done, np.uint32).reshape(r, N_TASKS),
-                       demand_belief=np.asarray(msg.demand_belief, np.float64).reshape(r, N_TASKS),
-                       allocator_data=np.asarray(msg.allocator_data, np.float64).reshape(r, DATA_SLOTS),
-                       known_count=count, known_ids=np.asarray(msg.known_ids, np.int64),
-                       known_tasks=np.asarray(msg.known_tasks, np.int8),
-                       known_states=np.asarray(msg.known_states, np.uint8).astype(np.int8),
-                       known_work=np.asarray(msg.known_work, np.uint32).reshape(k, N_TASKS),
-                       known_heard_step=np.asarray(msg.known_heard_step, np.int64))
+    pose = np.empty((r, 3))
+    pose[:, 0], pose[:, 1], pose[:, 2] = a["x"], a["y"], a["theta"]
+    return StatusTable(robot_id=a["robot_id"].astype(np.int64), live=a["live"].astype(bool),
+                       task=a["task"].astype(np.int8), state=a["state"].astype(np.uint8).astype(np.int8),
+                       go_home=a["go_home"].astype(bool), pose=pose, carrying=a["carrying"].astype(bool),
+                       work_done=a["work_done"].astype(np.uint32).reshape(r, N_TASKS),
+                       demand_belief=a["demand_belief"].astype(np.float64).reshape(r, N_TASKS),
+                       allocator_data=a["allocator_data"].astype(np.float64).reshape(r, DATA_SLOTS),
+                       known_count=count, known_ids=a["known_ids"].astype(np.int64),
+                       known_tasks=a["known_tasks"].astype(np.int8),
+                       known_states=a["known_states"].astype(np.uint8).astype(np.int8),
+                       known_work=a["known_work"].astype(np.uint32).reshape(k, N_TASKS),
+                       known_heard_step=a["known_heard_step"].astype(np.int64))
+
+
+class RowsReader:
+    """The status table inside a message type's CDR bytes (``RobotStatuses``, ``RadioDelivery``:
+    its ``statuses`` field), read without rclpy's message classes (:mod:`aita_allocators.ros.cdr_reader`)."""
+
+    def __init__(self, msg_class: Any, field: str = "statuses") -> None:
+        from aita_allocators.ros.cdr_reader import CdrReader
+
+        self._cdr = CdrReader(msg_class)
+        self._prefix = field + "."
+
+    def read(self, data: bytes) -> tuple[dict[str, np.ndarray], StatusTable]:
+        """The message's other leaves (views of the bytes, e.g. ``step``) and its table;
+        raises :class:`MalformedRows` for bytes that are not such a message."""
+        from aita_allocators.ros.cdr_reader import MalformedCdr
+
+        try:
+            leaves = self._cdr.read(data)
+        except MalformedCdr as error:
+            raise MalformedRows(f"malformed CDR: {error}") from None
+        prefix, at = self._prefix, len(self._prefix)
+        rows = {name[at:]: value for name, value in leaves.items() if name.startswith(prefix)}
+        return {name: value for name, value in leaves.items() if not name.startswith(prefix)}, table_from_arrays(rows)
 
 
 def packets_of(rows: StatusTable, roster: int, data_width: int) -> Packets:

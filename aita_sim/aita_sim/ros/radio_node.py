@@ -55,8 +55,10 @@ class RadioNode(Node):
         self.delivery_pub = SealedPublisher(self, RadioDelivery, graph.DELIVERY, qos.LOCKSTEP, self.key)
         self.stats_pub = SealedPublisher(self, RadioStats, graph.RADIO_STATS, qos.COUNTERS, self.key)
         self.groups = len(robot_processes(exp))
+        # Raw: the rows are read from the bytes (rclpy's message classes cost ~6x as much).
+        self.rows_reader = status_rows.RowsReader(RobotStatuses)
         subscribe_sealed(self, RobotStatuses, graph.STATUSES, self._on_statuses, qos.LOCKSTEP, self.key,
-                         self.rejected)
+                         self.rejected, raw=True)
         self.step_sub: Any = None
         self.first_seen: dict[int, float] = {}
         self.delivered_up_to = -1
@@ -96,13 +98,14 @@ class RadioNode(Node):
         self.first_seen.setdefault(int(msg.step), time.perf_counter())
         self._try(int(msg.step))
 
-    def _on_statuses(self, msg: RobotStatuses) -> None:
-        step = int(msg.step)
+    def _on_statuses(self, data: bytes) -> None:
         try:
-            rows = status_rows.table_of(msg.statuses)
-            problem = rows_problem(rows, self.n, step)
+            leaves, rows = self.rows_reader.read(data)
         except MalformedRows as error:
-            problem = str(error)
+            self.rejected.drop(graph.STATUSES, str(error))
+            return
+        step = int(leaves["step"][0])
+        problem = rows_problem(rows, self.n, step)
         if problem is None and step <= self.delivered_up_to:
             problem = f"step {step} already delivered"
         if problem is not None:

@@ -93,7 +93,10 @@ class WorldNode(Node):
         self.poses_pub = self.create_publisher(PoseArray, graph.POSES, qos.VIEWER)
         self.markers_pub = self.create_publisher(MarkerArray, graph.MARKERS, qos.VIEWER)
         self.resources_pub = self.create_publisher(PointCloud2, graph.RESOURCES, qos.VIEWER)
-        subscribe_sealed(self, RobotStatuses, graph.STATUSES, self._on_statuses, qos.LOCKSTEP, key, self.rejected)
+        # Raw: the rows are read from the bytes (rclpy's message classes cost ~6x as much).
+        self.rows_reader = status_rows.RowsReader(RobotStatuses)
+        subscribe_sealed(self, RobotStatuses, graph.STATUSES, self._on_statuses, qos.LOCKSTEP, key, self.rejected,
+                         raw=True)
         # Per robot that answered this step: its task, state and go_home.
         self.answers: dict[int, tuple[int, int, bool]] = {}
         self.responsive = np.ones(self.n, bool)
@@ -257,16 +260,16 @@ class WorldNode(Node):
         self.last_sensing = messages.sensing(s, w.live, w.areas(), not self.schedule.nest_reachable(s.step), self.dt)
         self.sensing_pub.publish(self.last_sensing)
 
-    def _on_statuses(self, msg: RobotStatuses) -> None:
+    def _on_statuses(self, data: bytes) -> None:
         if not self.started or self.finished:
             return
         step = self.world.state.step
-        if msg.step != step:
-            return  # a late duplicate (a resent step answered twice), not news
         # The whole rows are checked (not only the assignments they carry): a malformed
         # broadcast is no answer.
         try:
-            rows = status_rows.table_of(msg.statuses)
+            leaves, rows = self.rows_reader.read(data)
+            if int(leaves["step"][0]) != step:
+                return  # a late duplicate (a resent step answered twice), not news
             problem = rows_problem(rows, self.n, step)
         except MalformedRows as error:
             problem = str(error)
