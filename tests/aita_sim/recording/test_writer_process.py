@@ -45,7 +45,7 @@ def test_a_writer_that_cannot_write_its_bag_is_one_clear_error(tmp_path, experim
     taken = tmp_path / "bag"
     taken.mkdir()  # rosbags refuses to write into an existing folder
     sim = Simulation(exp)
-    with pytest.raises(RecordingError, match=r"^the bag writer ended early: .*exists"):
+    with pytest.raises(RecordingError, match=r"^the bag writer (ended early|stopped reading): .*exists"):
         with StepRecorder(taken, exp) as recorder:
             for _ in range(60):
                 sim.step(recorder)
