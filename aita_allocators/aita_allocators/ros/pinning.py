@@ -28,7 +28,11 @@ class SealedPublisher:
         """Serialise, seal and send one message."""
         from rclpy.serialization import serialize_message
 
-        self.publisher.publish(self.sealer.seal(self.topic, serialize_message(msg)))
+        self.publish_bytes(serialize_message(msg))
+
+    def publish_bytes(self, data: bytes) -> None:
+        """Seal and send one message already serialised (its seal zeroed)."""
+        self.publisher.publish(self.sealer.seal(self.topic, data))
 
     def get_subscription_count(self) -> int:
         """Readers matched (as :meth:`rclpy.publisher.Publisher.get_subscription_count`)."""

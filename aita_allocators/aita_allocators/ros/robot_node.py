@@ -237,6 +237,7 @@ class RobotGroup:
             return
         self._ready_timer.cancel()
         self.status_pub = SealedPublisher(self.host, RobotStatuses, graph.STATUSES, qos.LOCKSTEP, self.key)
+        self.status_writer = status_rows.RowsWriter(RobotStatuses)  # rclpy's message classes cost ~2x
         ready_pub = SealedPublisher(self.host, RobotsReady, graph.ROBOTS_READY, qos.LATCHED, self.key)
         announcement = RobotsReady(step=0, pid=os.getpid(), robots=self.robots)
         ready_pub.publish(announcement)
@@ -278,7 +279,7 @@ class RobotGroup:
         rows = status_rows.table(np.array([a.robot for a in answers], np.int64), np.array([a.live for a in answers]),
                                  decision, packets, np.array([a.pose for a in answers]),
                                  np.array([a.carrying for a in answers]), np.stack([a.work for a in answers]))
-        self.status_pub.publish(RobotStatuses(step=step, statuses=status_rows.rows_message(rows)))
+        self.status_pub.publish_bytes(self.status_writer.write(rows, step=step))
 
     def _on_sensing(self, msg: WorldSensing) -> None:
         problem = sensing_problem(msg, self.roster)

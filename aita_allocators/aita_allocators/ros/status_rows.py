@@ -223,12 +223,42 @@ def table_from_arrays(a: Mapping[str, np.ndarray]) -> StatusTable:
                        known_heard_step=a["known_heard_step"].astype(np.int64))
 
 
-class RowsReader:
-    """The status table inside a message type's CDR bytes (``RobotStatuses``, ``RadioDelivery``:
-    its ``statuses`` field), read without rclpy's message classes (:mod:`aita_allocators.ros.cdr_reader`)."""
+def row_arrays(rows: StatusTable) -> dict[str, np.ndarray]:
+    """A table's arrays by ``StatusRows`` field name (the inverse of :func:`table_from_arrays`)."""
+    return {"robot_id": rows.robot_id, "live": rows.live, "task": rows.task, "state": rows.state,
+            "go_home": rows.go_home, "x": rows.pose[:, 0], "y": rows.pose[:, 1], "theta": rows.pose[:, 2],
+            "carrying": rows.carrying, "work_done": rows.work_done, "demand_belief": rows.demand_belief,
+            "allocator_data": rows.allocator_data, "known_count": rows.known_count, "known_ids": rows.known_ids,
+            "known_tasks": rows.known_tasks, "known_states": rows.known_states, "known_work": rows.known_work,
+            "known_heard_step": rows.known_heard_step}
+
+
+class RowsWriter:
+    """The CDR bytes of a message type holding a status table (``RobotStatuses``,
+    ``RadioDelivery``: its ``statuses`` field), written without rclpy's message classes."""
 
     def __init__(self, msg_class: Any, field: str = "statuses") -> None:
-        from aita_allocators.ros.cdr_reader import CdrReader
+        from aita_allocators.ros.cdr_bytes import CdrWriter
+
+        self._cdr = CdrWriter(msg_class)
+        self._prefix = field + "."
+
+    def write(self, rows: StatusTable, **others: Any) -> bytes:
+        """The message of ``rows`` with its other leaves (e.g. ``step``; a seal left out is zeros)."""
+        values = {self._prefix + name: value for name, value in row_arrays(rows).items()}
+        values.setdefault("seal", _NO_SEAL)
+        return self._cdr.write({**values, **others})
+
+
+_NO_SEAL = np.zeros(32, np.uint8)
+
+
+class RowsReader:
+    """The status table inside a message type's CDR bytes (``RobotStatuses``, ``RadioDelivery``:
+    its ``statuses`` field), read without rclpy's message classes (:mod:`aita_allocators.ros.cdr_bytes`)."""
+
+    def __init__(self, msg_class: Any, field: str = "statuses") -> None:
+        from aita_allocators.ros.cdr_bytes import CdrReader
 
         self._cdr = CdrReader(msg_class)
         self._prefix = field + "."
@@ -236,7 +266,7 @@ class RowsReader:
     def read(self, data: bytes) -> tuple[dict[str, np.ndarray], StatusTable]:
         """The message's other leaves (views of the bytes, e.g. ``step``) and its table;
         raises :class:`MalformedRows` for bytes that are not such a message."""
-        from aita_allocators.ros.cdr_reader import MalformedCdr
+        from aita_allocators.ros.cdr_bytes import MalformedCdr
 
         try:
             leaves = self._cdr.read(data)

@@ -20,7 +20,6 @@ from rclpy.node import Node
 from aita_allocators import graph
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import qos, status_rows
-from aita_allocators.ros.convert import sequence
 from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.seal import load_run_key
@@ -53,6 +52,7 @@ class RadioNode(Node):
         self.key = load_run_key(config_file)
         self.rejected = Rejections(self.get_logger())
         self.delivery_pub = SealedPublisher(self, RadioDelivery, graph.DELIVERY, qos.LOCKSTEP, self.key)
+        self.delivery_writer = status_rows.RowsWriter(RadioDelivery)  # rclpy's message classes cost ~2x
         self.stats_pub = SealedPublisher(self, RadioStats, graph.RADIO_STATS, qos.COUNTERS, self.key)
         self.groups = len(robot_processes(exp))
         # Raw: the rows are read from the bytes (rclpy's message classes cost ~6x as much).
@@ -153,9 +153,8 @@ class RadioNode(Node):
         # -1, so the receivers that got nothing (row -1) map to -1.
         index = np.full(senders.shape[0] + 1, -1, np.int16)
         index[kept] = np.arange(len(kept), dtype=np.int16)
-        out = RadioDelivery(step=step + 1, statuses=status_rows.rows_message(status_rows.take(rows, kept)))
-        out.packet = sequence("h", index[np.asarray(delivery.packet, np.int64)], np.int16)
-        self.delivery_pub.publish(out)
+        self.delivery_pub.publish_bytes(self.delivery_writer.write(
+            status_rows.take(rows, kept), step=step + 1, packet=index[np.asarray(delivery.packet, np.int64)]))
         self.stats_pub.publish(messages.radio_stats(step, delivery.counts))
 
 

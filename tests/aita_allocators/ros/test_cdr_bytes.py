@@ -1,5 +1,6 @@
-"""Status tables read straight from CDR bytes: every leaf as rclpy reads it, over random
-messages (empty tables and empty gossip too), and bytes that are no such message refused."""
+"""Status tables read straight from and written straight to CDR bytes: every leaf as rclpy
+reads it, over random messages (empty tables and empty gossip too), what is written read back by
+rclpy as the message, and bytes that are no such message refused."""
 from __future__ import annotations
 
 from dataclasses import fields
@@ -9,8 +10,8 @@ import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 
 from aita_allocators.ros import status_rows
-from aita_allocators.ros.cdr_reader import CdrReader, MalformedCdr
-from aita_allocators.ros.status_rows import MalformedRows, RowsReader
+from aita_allocators.ros.cdr_bytes import CdrReader, CdrWriter, MalformedCdr
+from aita_allocators.ros.status_rows import MalformedRows, RowsReader, RowsWriter
 from aita_msgs.msg import RadioDelivery, RobotStatuses, StatusRows
 
 
@@ -98,3 +99,29 @@ def test_bytes_that_are_no_such_message_are_refused() -> None:
         reader.read(serialize_message(msg))
     with pytest.raises(MalformedCdr):
         CdrReader(RobotStatuses).read(data[:5])
+
+
+@pytest.mark.parametrize("seed", [6, 7])
+def test_what_the_writer_writes_reads_back_with_rclpy_as_the_message(seed: int) -> None:
+    readers = {RobotStatuses: CdrReader(RobotStatuses), RadioDelivery: CdrReader(RadioDelivery)}
+    writers = {RobotStatuses: CdrWriter(RobotStatuses), RadioDelivery: CdrWriter(RadioDelivery)}
+    for msg in messages(seed):
+        data = serialize_message(msg)
+        ours = writers[type(msg)].write(readers[type(msg)].read(data))
+        back = deserialize_message(ours, type(msg))
+        for leaf in readers[type(msg)].leaves:
+            mine, theirs = back, msg
+            for part in leaf.name.split("."):
+                mine, theirs = getattr(mine, part), getattr(theirs, part)
+            assert plain(mine) == plain(theirs), leaf.name
+        assert len(ours) <= len(data) + 3  # the same layout (rclpy may pad the end to 4 bytes)
+
+
+def test_a_table_written_as_bytes_is_the_message_of_the_table(status_batch) -> None:
+    _, _, _, rows = status_batch(4, 9, 1)
+    data = RowsWriter(RadioDelivery).write(rows, step=12, packet=np.array([0, -1, 2, 3], np.int16))
+    msg = deserialize_message(data, RadioDelivery)
+    assert msg.step == 12 and list(msg.packet) == [0, -1, 2, 3] and bytes(msg.seal) == bytes(32)
+    expected = status_rows.table_of(status_rows.rows_message(rows))
+    for field in fields(expected):
+        assert np.array_equal(getattr(status_rows.table_of(msg.statuses), field.name), getattr(expected, field.name))

@@ -1,4 +1,5 @@
-"""Read a message's CDR bytes, as a raw subscription hands them, straight into numpy arrays.
+"""A message's arrays straight from and to its CDR bytes, as raw subscriptions hand them and
+publishers send them.
 
 The layout is the message class's own (its rosidl ``SLOT_TYPES``): a message is flattened into
 its primitive leaves (nested messages inlined, ``statuses.robot_id``), each aligned to its size
@@ -6,14 +7,17 @@ from the body's start as CDR aligns it, a sequence as its uint32 length and then
 (aligned only when there are any, as Fast CDR writes them). Each leaf is one ``np.frombuffer``
 view into the bytes: a status table of 20 robots and 800 gossip entries reads in ~30 us, where
 rclpy's ``deserialize_message`` builds the message in ~110 us and the table's arrays cost ~80 more.
+:class:`CdrWriter` writes the same layout from arrays (padding as zeros), where filling rclpy's
+message and serialising it cost ~60 us for a robot process's statuses.
 
 Strings and sequences or arrays of messages are not read (the lock-step tables have none) and
-are refused when a reader is made. A test compares every leaf with rclpy's own reading over
-random messages, empty sequences included.
+are refused when a reader or writer is made. Tests compare every leaf with rclpy's own reading
+over random messages, empty sequences included, and rclpy's reading of what the writer writes.
 """
 from __future__ import annotations
 
 import importlib
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -72,13 +76,18 @@ def _dtype(path: str, typename: str) -> np.dtype[Any]:
     return np.dtype(_DTYPES[typename])
 
 
+def _plan(leaves_: list[Leaf]) -> list[tuple[str, np.dtype[Any], int, int, int, bool]]:
+    """Per leaf: name, dtype, element size, alignment, count (0: a sequence), sequence."""
+    return [(leaf.name, leaf.dtype, leaf.dtype.itemsize, min(leaf.dtype.itemsize, 8), leaf.count, leaf.sequence)
+            for leaf in leaves_]
+
+
 class CdrReader:
     """Reads messages of one type from their CDR bytes."""
 
     def __init__(self, msg_class: Any) -> None:
         self.leaves = leaves(msg_class)
-        self._plan = [(leaf.name, leaf.dtype, leaf.dtype.itemsize, min(leaf.dtype.itemsize, 8), leaf.count,
-                       leaf.sequence) for leaf in self.leaves]
+        self._plan = _plan(self.leaves)
 
     def read(self, data: bytes) -> dict[str, np.ndarray]:
         """Every leaf of the message in ``data`` (header included), as read-only views of the
@@ -104,3 +113,38 @@ class CdrReader:
             out[name] = np.frombuffer(data, dtype, count, 4 + pos)
             pos += count * size
         return out
+
+
+class CdrWriter:
+    """Writes messages of one type from arrays."""
+
+    def __init__(self, msg_class: Any) -> None:
+        self.leaves = leaves(msg_class)
+        self._plan = _plan(self.leaves)
+
+    def write(self, values: Mapping[str, Any]) -> bytes:
+        """The CDR bytes (header included) of the message whose leaves, by dotted name, are
+        ``values``: a scalar, a fixed array's elements, a sequence's elements (flat)."""
+        placed: list[tuple[int, int, np.ndarray]] = []  # where its length goes (-1: none), where its data
+        pos = 0
+        for name, dtype, _size, align, count, sequence in self._plan:
+            data = np.ascontiguousarray(values[name], dtype).reshape(-1)
+            at_length = -1
+            if sequence:
+                pos = (pos + 3) & -4
+                at_length, pos = pos, pos + 4
+                if data.shape[0] and align > 1:
+                    pos = (pos + align - 1) & -align
+            else:
+                if data.shape[0] != count:
+                    raise ValueError(f"{name}: {data.shape[0]} values for {count}")
+                pos = (pos + align - 1) & -align
+            placed.append((at_length, pos, data))
+            pos += data.nbytes
+        out = bytearray(4 + pos)
+        out[:2] = _LITTLE_ENDIAN_CDR
+        for at_length, at, data in placed:
+            if at_length >= 0:
+                out[4 + at_length:8 + at_length] = data.shape[0].to_bytes(4, "little")
+            out[4 + at:4 + at + data.nbytes] = data.tobytes()
+        return bytes(out)
