@@ -6,8 +6,9 @@ that robot's ``RobotStatus`` for the bag. Flat arrays cross the process boundary
 copies where one nested message per robot cost ~40 us each to build and as much to read.
 
 :class:`StatusTable` is the rows as numpy arrays; :func:`table` builds rows from a batch's
-decision and broadcasts, :func:`rows_message` / :func:`table_of` convert to and from the
-message, :func:`packets_of` rebuilds the allocators' :class:`Packets`; the recorders make each
+decision and broadcasts, :class:`RowsWriter` / :class:`RowsReader` write and read a message
+holding them straight as CDR bytes (:func:`table_of` reads rclpy's message),
+:func:`packets_of` rebuilds the allocators' :class:`Packets`; the recorders make each
 row the bag's ``RobotStatus`` (:mod:`aita_sim.recording.cdr`).
 """
 from __future__ import annotations
@@ -21,7 +22,7 @@ import numpy as np
 
 from aita_allocators.core.interface import Decision, Packets
 from aita_allocators.core.vocabulary import N_TASKS
-from aita_allocators.ros.convert import sequence
+from aita_allocators.ros.cdr_bytes import CdrReader, CdrWriter, MalformedCdr
 from aita_msgs.msg import StatusRows
 
 DATA_SLOTS = 4  # RobotStatus.allocator_data is float64[4]
@@ -162,26 +163,6 @@ def take(rows: StatusTable, index: np.ndarray) -> StatusTable:
     return StatusTable(**per_row, **per_entry)
 
 
-def rows_message(rows: StatusTable) -> StatusRows:
-    """The ``StatusRows`` message of a table."""
-    msg = StatusRows()
-    msg.robot_id = sequence("H", rows.robot_id, np.uint16)
-    msg.live, msg.go_home, msg.carrying = rows.live.tolist(), rows.go_home.tolist(), rows.carrying.tolist()
-    msg.task = sequence("b", rows.task, np.int8)
-    msg.state = sequence("B", rows.state, np.uint8)
-    msg.x, msg.y, msg.theta = (sequence("d", rows.pose[:, k], np.float64) for k in range(3))
-    msg.work_done = sequence("I", rows.work_done, np.uint32)
-    msg.demand_belief = sequence("d", rows.demand_belief, np.float64)
-    msg.allocator_data = sequence("d", rows.allocator_data, np.float64)
-    msg.known_count = sequence("H", rows.known_count, np.uint16)
-    msg.known_ids = sequence("H", rows.known_ids, np.uint16)
-    msg.known_tasks = sequence("b", rows.known_tasks, np.int8)
-    msg.known_states = sequence("B", rows.known_states, np.uint8)
-    msg.known_work = sequence("I", rows.known_work, np.uint32)
-    msg.known_heard_step = sequence("I", rows.known_heard_step, np.uint32)
-    return msg
-
-
 def table_of(msg: StatusRows) -> StatusTable:
     """The table of a ``StatusRows`` message (raises :class:`MalformedRows` when its arrays'
     lengths do not agree)."""
@@ -238,8 +219,6 @@ class RowsWriter:
     ``RadioDelivery``: its ``statuses`` field), written without rclpy's message classes."""
 
     def __init__(self, msg_class: Any, field: str = "statuses") -> None:
-        from aita_allocators.ros.cdr_bytes import CdrWriter
-
         self._cdr = CdrWriter(msg_class)
         self._prefix = field + "."
 
@@ -258,16 +237,12 @@ class RowsReader:
     its ``statuses`` field), read without rclpy's message classes (:mod:`aita_allocators.ros.cdr_bytes`)."""
 
     def __init__(self, msg_class: Any, field: str = "statuses") -> None:
-        from aita_allocators.ros.cdr_bytes import CdrReader
-
         self._cdr = CdrReader(msg_class)
         self._prefix = field + "."
 
     def read(self, data: bytes) -> tuple[dict[str, np.ndarray], StatusTable]:
         """The message's other leaves (views of the bytes, e.g. ``step``) and its table;
         raises :class:`MalformedRows` for bytes that are not such a message."""
-        from aita_allocators.ros.cdr_bytes import MalformedCdr
-
         try:
             leaves = self._cdr.read(data)
         except MalformedCdr as error:

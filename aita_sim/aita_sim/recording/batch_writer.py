@@ -59,10 +59,10 @@ class BatchWriter:
         kinds, steps = batch.kinds, batch.steps
         of_kind: Mapping[int, np.ndarray] = {kind: steps[kinds == kind] for kind in (STEP, NEST, RADIO, STATUSES)}
         clocks = iter(cdr.clocks(of_kind[STEP].tolist(), dt))
-        demand_supply = iter(cdr.demand_supplies_of(of_kind[STEP], batch.demand, batch.supply, batch.processed, dt))
-        nest = iter(cdr.demand_supplies_of(of_kind[NEST], batch.nest_demand, batch.nest_supply,
+        demand_supply = iter(cdr.demand_supplies(of_kind[STEP], batch.demand, batch.supply, batch.processed, dt))
+        nest = iter(cdr.demand_supplies(of_kind[NEST], batch.nest_demand, batch.nest_supply,
                                            np.zeros(len(of_kind[NEST]), np.int64), dt))
-        radio = iter(cdr.radio_stats_rows(of_kind[RADIO], batch.radio))
+        radio = iter(cdr.radio_stats_of(of_kind[RADIO], batch.radio))
         # All the batch's statuses in one pass, each row with its own step.
         statuses = iter(cdr.statuses(batch.statuses, np.repeat(of_kind[STATUSES], batch.status_counts)))
         rows_of = iter(batch.status_counts.tolist())

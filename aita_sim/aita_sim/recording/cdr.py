@@ -57,16 +57,7 @@ class Serializer:
         sec, nanosec = _stamps(steps, dt)
         return self._clock.serialize(len(steps), {"clock.sec": sec, "clock.nanosec": nanosec})
 
-    def demand_supplies(self, rows: Sequence[tuple[int, np.ndarray, np.ndarray, int]], dt: float) -> list[memoryview]:
-        """True (or the nest's) demand and supply, each row (step, demand, supply, processed)."""
-        if not rows:
-            return []
-        return self.demand_supplies_of(np.array([row[0] for row in rows], np.int64),
-                                       np.array([row[1] for row in rows], np.float64).reshape(len(rows), -1),
-                                       np.array([row[2] for row in rows]).reshape(len(rows), -1),
-                                       np.array([int(row[3]) for row in rows], np.int64), dt)
-
-    def demand_supplies_of(self, steps: np.ndarray, demand: np.ndarray, supply: np.ndarray, processed: np.ndarray,
+    def demand_supplies(self, steps: np.ndarray, demand: np.ndarray, supply: np.ndarray, processed: np.ndarray,
                            dt: float) -> list[memoryview]:
         """True (or the nest's) demand and supply of ``steps`` (demand and supply [n, 3])."""
         if not len(steps):
@@ -77,15 +68,7 @@ class Serializer:
             "step": steps, "seal": _NO_SEAL, "stamp.sec": sec, "stamp.nanosec": nanosec, "demand": demand,
             "supply": supply, "processed": processed})
 
-    def radio_stats_of(self, rows: Sequence[tuple[int, RadioCounts]]) -> list[memoryview]:
-        """The radio's counters, each row (step, counts)."""
-        if not rows:
-            return []
-        counts = np.array([(c.sent, c.lost, c.out_of_range, c.dropped_capacity, c.delivered) for _, c in rows],
-                          np.int64)
-        return self.radio_stats_rows(np.array([step for step, _ in rows], np.int64), counts)
-
-    def radio_stats_rows(self, steps: np.ndarray, counts: np.ndarray) -> list[memoryview]:
+    def radio_stats_of(self, steps: np.ndarray, counts: np.ndarray) -> list[memoryview]:
         """The radio's counters of ``steps``, ``counts`` [n, 5]: sent, lost, out of range,
         dropped for capacity, delivered."""
         if not len(steps):
@@ -100,11 +83,13 @@ class Serializer:
 
     def demand_supply(self, step: int, dt: float, demand: np.ndarray, supply: np.ndarray, processed: int) -> bytes:
         """True (or the nest's) demand and supply at a step."""
-        return bytes(self.demand_supplies([(step, demand, supply, processed)], dt)[0])
+        return bytes(self.demand_supplies(np.array([step], np.int64), np.asarray(demand, np.float64).reshape(1, -1),
+                                          np.asarray(supply).reshape(1, -1), np.array([processed], np.int64), dt)[0])
 
     def radio_stats(self, step: int, counts: RadioCounts) -> bytes:
         """The radio's counters of one step."""
-        return bytes(self.radio_stats_of([(step, counts)])[0])
+        return bytes(self.radio_stats_of(np.array([step], np.int64), np.array(
+            [[counts.sent, counts.lost, counts.out_of_range, counts.dropped_capacity, counts.delivered]], np.int64))[0])
 
     def snapshot(self, world: WorldState, dt: float) -> tuple[Any, bytes]:
         """The world's WorldSnapshot now (as :func:`aita_sim.recording.messages.snapshot`

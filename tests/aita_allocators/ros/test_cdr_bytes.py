@@ -122,6 +122,5 @@ def test_a_table_written_as_bytes_is_the_message_of_the_table(status_batch) -> N
     data = RowsWriter(RadioDelivery).write(rows, step=12, packet=np.array([0, -1, 2, 3], np.int16))
     msg = deserialize_message(data, RadioDelivery)
     assert msg.step == 12 and list(msg.packet) == [0, -1, 2, 3] and bytes(msg.seal) == bytes(32)
-    expected = status_rows.table_of(status_rows.rows_message(rows))
-    for field in fields(expected):
-        assert np.array_equal(getattr(status_rows.table_of(msg.statuses), field.name), getattr(expected, field.name))
+    for field in fields(rows):
+        assert np.array_equal(getattr(status_rows.table_of(msg.statuses), field.name), getattr(rows, field.name))

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from rclpy.serialization import deserialize_message, serialize_message
+from rclpy.serialization import deserialize_message
 
 from aita_allocators.core.interface import Packets
 from aita_allocators.ros import status_rows
@@ -23,9 +23,10 @@ def same(a: status_rows.StatusTable, b: status_rows.StatusTable) -> None:
 def test_rows_cross_the_wire_unchanged_and_give_back_the_broadcasts(status_batch, seed: int, robots: int,
                                                                      width: int) -> None:
     _, _, packets, rows = status_batch(seed, robots, width)
-    wire = serialize_message(RobotStatuses(step=100, statuses=status_rows.rows_message(rows)))
+    wire = status_rows.RowsWriter(RobotStatuses).write(rows, step=100)
     back = status_rows.table_of(deserialize_message(wire, RobotStatuses).statuses)
     same(rows, back)
+    same(rows, status_rows.RowsReader(RobotStatuses).read(wire)[1])
     again = status_rows.packets_of(back, ROSTER, width)
     for name in ("sender", "task", "state", "work", "heard", "data"):
         np.testing.assert_array_equal(getattr(again, name), getattr(packets, name), err_msg=name)

@@ -88,11 +88,15 @@ def test_the_batched_messages_are_what_rosbags_serialises_one_by_one(status_batc
         assert data == store.serialize_cdr(clock, "rosgraph_msgs/msg/Clock")
     rng = np.random.default_rng(3)
     rows = [(s, rng.random(3) * 100, rng.integers(0, 40, 3), int(rng.integers(0, 2000))) for s in steps[:500]]
-    for (step, demand, supply, processed), data in zip(rows, cdr.demand_supplies(rows, 0.1)):
+    written = cdr.demand_supplies(np.array([r[0] for r in rows]), np.array([r[1] for r in rows]),
+                                  np.array([r[2] for r in rows]), np.array([r[3] for r in rows]), 0.1)
+    for (step, demand, supply, processed), data in zip(rows, written):
         msg = types["aita_msgs/msg/DemandSupply"](step, seal, stamp(step), demand, supply.astype(np.uint16), processed)
         assert data == store.serialize_cdr(msg, "aita_msgs/msg/DemandSupply")
     counts = [(s, RadioCounts(*(int(v) for v in rng.integers(0, 2**31, 5)))) for s in steps[:500]]
-    for (step, c), data in zip(counts, cdr.radio_stats_of(counts)):
+    written = cdr.radio_stats_of(np.array([s for s, _ in counts]), np.array(
+        [[c.sent, c.lost, c.out_of_range, c.dropped_capacity, c.delivered] for _, c in counts]))
+    for (step, c), data in zip(counts, written):
         msg = types["aita_msgs/msg/RadioStats"](step, seal, c.sent, c.lost, c.out_of_range, c.dropped_capacity,
                                                 c.delivered)
         assert data == store.serialize_cdr(msg, "aita_msgs/msg/RadioStats")
