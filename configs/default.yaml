@@ -239,6 +239,9 @@ allocators:
     # stickiness for the held one); a round every round_period steps.
     round_period: 10
     stickiness: 2.0
+    # What a packet carries: table (the sender's whole table) or own_status (its own entry only:
+    # news spreads only first-hand, and a step's cost does not grow with the swarm).
+    gossip: table
   nest_auction:
     gone_after: null
     # MURDOCH-style nest auction: CAITA's reporting, contracts renewed by reports.
@@ -257,6 +260,9 @@ allocators:
     variant: herd
     # herd only: take the most demanded task even when no demand is believed left (the thesis).
     never_idle: false
+    # What a packet carries: table (the sender's whole table) or own_status (its own entry only:
+    # news spreads only first-hand, and a step's cost does not grow with the swarm).
+    gossip: table
   psi:
     gone_after: null
     # Which constants: author (Zahadat & Schmickl 2016) or thesis.
@@ -274,6 +280,9 @@ allocators:
     # The age moves on while a robot carries (the thesis' program; the new task is taken after
     # the drop, as the world keeps a carrier's activity).
     moves_while_carrying: false
+    # What a packet carries: table (the sender's whole table) or own_status (its own entry only:
+    # news spreads only first-hand, and a step's cost does not grow with the swarm).
+    gossip: table
   threshold:
     gone_after: null
     # fixed thresholds, or reinforced (lowered while working a task, raised otherwise).
@@ -286,3 +295,6 @@ allocators:
     forget: 0.01
     # A working, free robot quits with this probability per step.
     p_quit: 0.005
+    # What a packet carries: table (the sender's whole table) or own_status (its own entry only:
+    # news spreads only first-hand, and a step's cost does not grow with the swarm).
+    gossip: table

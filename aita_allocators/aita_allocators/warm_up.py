@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from aita_allocators.algorithms import create
-from aita_allocators.core.interface import Context, Inbox, NestReply, Observation, Packets
+from aita_allocators.core.interface import Context, Inbox, NestReply, Observation, OwnStatus, Packets
 from aita_allocators.core.vocabulary import N_TASKS
 
 
@@ -27,7 +27,7 @@ def allocator(name: str, params: object, context: Context) -> None:
     nothing = Inbox.nothing(1, context.roster, throwaway.data_width)
     delivered = NestReply.nothing(1)
     delivered.delivered[0] = True
-    heard: Packets | None = None
+    heard: Packets | OwnStatus | None = None
     for step in range(3):
         inbox = Inbox(packet=np.zeros(1, np.int64), packets=heard) if heard is not None and len(heard) else nothing
         obs = Observation(step=step, robot_ids=ids, carrying=np.array([step == 1]), in_dump=np.array([step == 2]),

@@ -22,6 +22,7 @@ what the table already carries, and it favours specialists, which also cuts task
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -40,6 +41,8 @@ class CbaaParams:
     round_period: int
     # Bonus (in delivered units) a robot adds to its bid for the task it holds.
     stickiness: float
+    # What a packet carries: the sender's whole table (table) or only its own status.
+    gossip: Literal["table", "own_status"]
 
     def validate(self, prefix: str) -> None:
         require(self.round_period >= 1, sub(prefix, "round_period"), "must be >= 1 step")

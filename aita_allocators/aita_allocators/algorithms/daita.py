@@ -3,7 +3,8 @@ built from what it hears: its memory of every robot's task, state and cumulative
 refreshed by gossip (every packet carries the sender's whole memory).
 
 ``gossip: own_status`` is the thesis program's messaging instead: a packet carries only its
-sender's own task, state and cumulative work, and a receiver takes a given sender at most once
+sender's own task, state and cumulative work (:class:`OwnStatus`; the table then keeps its
+sums as it goes, so a step costs the same at any swarm size), and a receiver takes a given sender at most once
 per window of ``accept_window`` .. ``accept_window`` + N steps (drawn anew at each accepted
 packet); with ``gone_after: 150`` and ``round_period: 1``, ``rounds_while_carrying: true``
 it is the thesis' DAITA.
@@ -13,13 +14,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, ClassVar, Literal
 
+import numba as nb
 import numpy as np
 
 from aita_allocators.core.aita import AitaParams, AitaState, aita_step
 from aita_allocators.core.gossip import Belief, GossipAllocator
 from aita_allocators.core.gossip_table import GossipTable
-from aita_allocators.core.interface import Decision, Inbox, Observation, Packets
-from aita_allocators.core.random import Stream
+from aita_allocators.core.interface import Decision, Inbox, Observation
+from aita_allocators.core.random import Stream, uniform_at
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import N_TASKS
 
@@ -68,38 +70,21 @@ class Daita(GossipAllocator[DaitaState, DaitaParams]):
         ids = np.asarray(robot_ids, np.int64)
         # The windows only under own_status (an [B, N] array is what a 10,000-robot batch can spare least).
         windows = self.context.roster if self.params.gossip == "own_status" else 0
-        return DaitaState(AitaState.initial(ids.shape[0], N_TASKS), GossipTable.initial(ids, self.context.roster),
+        return DaitaState(AitaState.initial(ids.shape[0], N_TASKS), self.new_table(ids),
                           np.zeros((ids.shape[0], windows), np.int64))
 
     def accept(self, state: DaitaState, obs: Observation) -> Inbox:
         """own_status: the packets whose sender is not inside its window of this receiver."""
         if self.params.gossip == "table":
             return obs.inbox
-        packet = np.asarray(obs.inbox.packet, np.int64)
-        rows = np.flatnonzero(packet >= 0)
-        senders = obs.inbox.packets.sender[packet[rows]]
-        taken = obs.step >= state.accept_from[rows, senders]
-        window = self.rng.integers(Stream.GOSSIP_WINDOW, obs.robot_ids[rows], obs.step, self.context.roster + 1)[:, 0]
-        state.accept_from[rows[taken], senders[taken]] = obs.step + self.params.accept_window + window[taken]
-        kept = packet.copy()
-        kept[rows[~taken]] = -1
+        kept = _accept(self.rng.seed_key, int(Stream.GOSSIP_WINDOW), np.asarray(obs.inbox.packet, np.int64),
+                       np.asarray(obs.inbox.packets.sender, np.int64), np.asarray(obs.robot_ids, np.int64),
+                       obs.step, state.accept_from, self.params.accept_window, self.context.roster)
         return Inbox(packet=kept, packets=obs.inbox.packets)
 
     def free(self, obs: Observation) -> np.ndarray:
         """Carriers take part in rounds only with ``rounds_while_carrying``."""
         return obs.active if self.params.rounds_while_carrying else ~obs.carrying & obs.active
-
-    def packets(self, state: DaitaState) -> Packets:
-        """The whole table, or (own_status) only each sender's own entry."""
-        full = state.memory.packets(self.data(state))
-        if self.params.gossip == "table":
-            return full
-        rows = np.arange(full.sender.shape[0])
-        mine = np.zeros(full.heard.shape, bool)
-        mine[rows, full.sender] = True
-        return Packets(sender=full.sender, task=full.task, state=full.state,
-                       work=np.where(mine[:, :, None], full.work, 0).astype(full.work.dtype),
-                       heard=np.where(mine, full.heard, -1), data=full.data)
 
     def round_period(self) -> int:
         """Rounds wait for gossip to spread (see :class:`DaitaParams`)."""
@@ -124,3 +109,23 @@ class Daita(GossipAllocator[DaitaState, DaitaParams]):
     def _round(self, state: DaitaState, deficit: np.ndarray, obs: Observation, free: np.ndarray) -> AitaState:
         """One AITA round of the free robots on their believed deficits (variants override)."""
         return aita_step(state.aita, deficit, obs.robot_ids, obs.step, self.rng, self.params.aita, free)
+
+
+@nb.njit(cache=True)
+def _accept(seed_key: np.uint64, stream: int, packet: np.ndarray, sender: np.ndarray, robot_ids: np.ndarray,
+            step: int, accept_from: np.ndarray, accept_window: int, roster: int) -> np.ndarray:
+    """The delivered packets a receiver takes: each sender at most once per window; a taken
+    packet opens the next window of ``accept_window`` + a uniform draw in 0 .. roster steps
+    (:meth:`CounterRandom.integers` keyed by receiver and step)."""
+    kept = packet.copy()
+    for b in range(packet.shape[0]):
+        src = packet[b]
+        if src < 0:
+            continue
+        s = sender[src]
+        if step >= accept_from[b, s]:
+            drawn = np.int64(uniform_at(seed_key, stream, robot_ids[b], step, 0, 0) * (roster + 1))
+            accept_from[b, s] = step + accept_window + (drawn if drawn < roster else roster)
+        else:
+            kept[b] = -1
+    return kept

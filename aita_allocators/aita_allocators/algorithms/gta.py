@@ -25,6 +25,8 @@ class GtaParams:
     # herd: a robot takes the most demanded task even when no task is believed to lack anyone
     # (never idle; ties to foraging), as the thesis' program does.
     never_idle: bool
+    # What a packet carries: the sender's whole table (table) or only its own status.
+    gossip: Literal["table", "own_status"]
 
 
 def sequential_greedy(residual: np.ndarray, rank: np.ndarray) -> np.ndarray:

@@ -25,7 +25,7 @@ import numpy as np
 
 from aita_allocators.core.gossip import Belief, GossipAllocator, task_labels
 from aita_allocators.core.gossip_table import GossipTable
-from aita_allocators.core.interface import Observation
+from aita_allocators.core.interface import Observation, OwnStatus
 from aita_allocators.core.random import Stream, uniform_block
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import N_TASKS
@@ -61,6 +61,8 @@ class PsiParams:
     start_low: float
     start_high: float
     moves_while_carrying: bool
+    # What a packet carries: the sender's whole table (table) or only its own status.
+    gossip: Literal["table", "own_status"]
 
     def validate(self, prefix: str) -> None:
         require(self.demand_levels >= 1, sub(prefix, "demand_levels"), "must be >= 1")
@@ -145,10 +147,10 @@ class Psi(GossipAllocator[PsiState, PsiParams]):
         batch = ids.shape[0]
         if p.start == "forager":
             return PsiState(np.full(batch, p.start_x), np.full(batch, p.start_low), np.full(batch, p.start_high),
-                            GossipTable.initial(ids, self.context.roster))
+                            self.new_table(ids))
         x = c.x_min + (c.x_max - c.x_min) * self.rng.uniform(Stream.PSI_INIT, ids, 0)[:, 0]
         return PsiState(x, np.full(batch, c.x_min), np.full(batch, c.x_max),
-                        GossipTable.initial(ids, self.context.roster))
+                        self.new_table(ids))
 
     def free(self, obs: Observation) -> np.ndarray:
         """Carriers move their age too with ``moves_while_carrying``."""
@@ -160,7 +162,8 @@ class Psi(GossipAllocator[PsiState, PsiParams]):
         packets = obs.inbox.packets
         src = obs.inbox.packet[obs.inbox.packet >= 0]
         state.x_heard = packets.data[src, 0].copy()
-        state.task_heard = packets.task[src, packets.sender[src]].astype(np.int64)
+        told = packets.task[src] if isinstance(packets, OwnStatus) else packets.task[src, packets.sender[src]]
+        state.task_heard = told.astype(np.int64)
 
     def labels(self, state: PsiState) -> tuple[np.ndarray, np.ndarray]:
         """The task is the interval of the age."""

@@ -33,6 +33,8 @@ class ThresholdParams:
     learn: float
     forget: float
     p_quit: float
+    # What a packet carries: the sender's whole table (table) or only its own status.
+    gossip: Literal["table", "own_status"]
 
     def validate(self, prefix: str) -> None:
         require(0 <= self.theta_min <= self.theta_initial <= self.theta_max, sub(prefix, "theta_initial"),
@@ -60,7 +62,7 @@ class ResponseThreshold(GossipAllocator[ThresholdState, ThresholdParams]):
         ids = np.asarray(robot_ids, np.int64)
         return ThresholdState(np.full(ids.shape[0], NO_TASK, np.int8),
                               np.full((ids.shape[0], N_TASKS), self.params.theta_initial),
-                              GossipTable.initial(ids, self.context.roster))
+                              self.new_table(ids))
 
     def labels(self, state: ThresholdState) -> tuple[np.ndarray, np.ndarray]:
         """The task held; working robots are CORE_WORKERs."""

@@ -13,12 +13,13 @@ from __future__ import annotations
 
 from abc import abstractmethod
 from dataclasses import dataclass, field
-from typing import Protocol, TypeVar
+from typing import Literal, Protocol, TypeVar
 
 import numpy as np
 
 from aita_allocators.core.gossip_table import GossipTable
-from aita_allocators.core.interface import Allocator, Decision, Inbox, Observation, Packets
+from aita_allocators.core.interface import Allocator, Decision, Inbox, Observation, OwnStatus, Packets
+from aita_allocators.core.own_status_table import new_table
 from aita_allocators.core.simple_states import decision_for, state_of
 from aita_allocators.core.vocabulary import NO_TASK
 
@@ -29,8 +30,16 @@ class HasTable(Protocol):
     memory: GossipTable
 
 
+class GossipParams(Protocol):
+    """A gossip allocator's parameters: at least what its packets carry."""
+
+    @property
+    def gossip(self) -> Literal["table", "own_status"]:
+        """``table``: the sender's whole table; ``own_status``: its own entry only."""
+
+
 GS = TypeVar("GS", bound=HasTable)
-P = TypeVar("P")
+P = TypeVar("P", bound=GossipParams)
 
 
 @dataclass
@@ -78,6 +87,11 @@ class GossipAllocator(Allocator[GS, P]):
         table.note_self(obs.step, task, aita_state, obs.work_done)
         return state, self.decide(state, belief)
 
+    def new_table(self, robot_ids: np.ndarray) -> GossipTable:
+        """Knowing nobody: the whole-roster table, or (``gossip: own_status``) the one that
+        keeps its sums as it goes (a step's cost then does not grow with the swarm)."""
+        return new_table(robot_ids, self.context.roster, self.params.gossip, self.context.gone_after)
+
     def hear(self, state: GS, obs: Observation) -> None:
         """Read what this step's packets carry besides the table, before the merge changes it
         (the packets may be views of the very table being merged into). Default: nothing."""
@@ -110,8 +124,8 @@ class GossipAllocator(Allocator[GS, P]):
         """Allocator-specific columns of each broadcast (default: none)."""
         return None
 
-    def packets(self, state: GS) -> Packets:
-        """The whole table of each hosted robot, and its allocator-specific data."""
+    def packets(self, state: GS) -> Packets | OwnStatus:
+        """The whole table of each hosted robot (or its own entry), and its allocator-specific data."""
         return state.memory.packets(self.data(state))
 
 
@@ -134,7 +148,7 @@ class TaskGossipAllocator(GossipAllocator[TaskState, P]):
     def initial_state(self, robot_ids: np.ndarray) -> TaskState:
         """Idle, knowing nobody."""
         ids = np.asarray(robot_ids, np.int64)
-        return TaskState(np.full(ids.shape[0], NO_TASK, np.int8), GossipTable.initial(ids, self.context.roster))
+        return TaskState(np.full(ids.shape[0], NO_TASK, np.int8), self.new_table(ids))
 
     def labels(self, state: TaskState) -> tuple[np.ndarray, np.ndarray]:
         """The task held; working robots are CORE_WORKERs."""

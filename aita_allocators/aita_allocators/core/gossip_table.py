@@ -13,7 +13,7 @@ import numba as nb
 import numpy as np
 
 from aita_allocators.core.demand import DemandParams, demand_of_totals, growth
-from aita_allocators.core.interface import Inbox, Packets
+from aita_allocators.core.interface import Inbox, OwnStatus, Packets, whole_tables
 from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_TASKS, NO_TASK, State
 
 
@@ -44,7 +44,7 @@ class GossipTable:
 
     def merge(self, inbox: Inbox) -> None:
         """Fold each robot's delivered packet (if any) into its table, in place."""
-        packets = inbox.packets
+        packets = whole_tables(inbox.packets, self.task.shape[1])
         # The packets may be views of this very memory (the in-process engine broadcasts its
         # tables without copying them): the kernel reads every packet before writing a row.
         _merge(np.asarray(inbox.packet, np.int64), packets.task, packets.state, packets.work, packets.heard,
@@ -59,7 +59,7 @@ class GossipTable:
                 params: DemandParams) -> np.ndarray:
         """:meth:`merge`, then :meth:`note_self`, then :meth:`demand`, in one compiled call
         (each robot's step begins so; three calls cost a robot node more than the work)."""
-        packets = inbox.packets
+        packets = whole_tables(inbox.packets, self.task.shape[1])
         return _refresh(np.asarray(inbox.packet, np.int64), packets.task, packets.state, packets.work, packets.heard,
                         self.robot_ids, step, np.asarray(task, np.int8), np.asarray(state, np.int8),
                         np.asarray(work, np.uint32), self.task, self.state, self.work, self.heard,
@@ -80,8 +80,9 @@ class GossipTable:
         return _demand(self.work, float(params.initial[0]), float(params.initial[1]), float(params.initial[2]),
                        growth(params, step))
 
-    def packets(self, data: np.ndarray | None = None) -> Packets:
-        """The tables as broadcasts (views, not copies: send them before the next step)."""
+    def packets(self, data: np.ndarray | None = None) -> Packets | OwnStatus:
+        """The tables as broadcasts (views, not copies: send them before the next step; an
+        own-status table sends :class:`OwnStatus`)."""
         batch = self.robot_ids.shape[0]
         return Packets(sender=self.robot_ids, task=self.task, state=self.state, work=self.work,
                        heard=self.heard, data=np.zeros((batch, 0)) if data is None else data)

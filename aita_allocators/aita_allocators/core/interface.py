@@ -60,11 +60,63 @@ class Packets:
 
 
 @dataclass
+class OwnStatus:
+    """Broadcasts that carry only each sender's own entry (``gossip: own_status``): the
+    compact form of :class:`Packets` whose tables hold nothing but the sender's column, so
+    that a packet costs the same in a swarm of 40 as of 10,000. Row ``i`` is sender
+    ``sender[i]``'s task, state, cumulative work and the step it noted them."""
+
+    sender: np.ndarray  # int [P]
+    task: np.ndarray  # int8 [P]
+    state: np.ndarray  # int8 [P]
+    work: np.ndarray  # uint32 [P, 3]
+    heard: np.ndarray  # int64 [P], -1 never
+    data: np.ndarray  # float64 [P, K]
+
+    @classmethod
+    def of(cls, packets: Packets | OwnStatus) -> OwnStatus:
+        """Each row's own entry (the sender's column of a whole-roster table; the rest of the
+        table is dropped)."""
+        if isinstance(packets, OwnStatus):
+            return packets
+        rows, sender = np.arange(len(packets)), np.asarray(packets.sender, np.int64)
+        return cls(sender=sender, task=packets.task[rows, sender], state=packets.state[rows, sender],
+                   work=packets.work[rows, sender], heard=packets.heard[rows, sender], data=packets.data)
+
+    def tables(self, roster: int) -> Packets:
+        """The whole-roster form: each row's table knows its sender only."""
+        p, rows, sender = len(self), np.arange(len(self)), np.asarray(self.sender, np.int64)
+        out = Packets(sender=sender.copy(), task=np.full((p, roster), -1, np.int8),
+                      state=np.zeros((p, roster), np.int8), work=np.zeros((p, roster, N_TASKS), np.uint32),
+                      heard=np.full((p, roster), -1, np.int64), data=self.data.copy())
+        out.task[rows, sender], out.state[rows, sender] = self.task, self.state
+        out.work[rows, sender], out.heard[rows, sender] = self.work, self.heard
+        return out
+
+    def __len__(self) -> int:
+        return int(self.sender.shape[0])
+
+    def copy(self) -> OwnStatus:
+        """A copy that later changes to the source do not reach."""
+        return self.rows_at(np.arange(len(self)))
+
+    def rows_at(self, index: np.ndarray) -> OwnStatus:
+        """Rows ``index``, in that order (copies)."""
+        return OwnStatus(sender=self.sender[index], task=self.task[index], state=self.state[index],
+                         work=self.work[index], heard=self.heard[index], data=self.data[index])
+
+
+def whole_tables(packets: Packets | OwnStatus, roster: int) -> Packets:
+    """Either form of broadcasts as whole-roster tables."""
+    return packets.tables(roster) if isinstance(packets, OwnStatus) else packets
+
+
+@dataclass
 class Inbox:
     """What the radio delivered to each robot of a batch: at most one packet per robot."""
 
     packet: np.ndarray  # int [B], row in ``packets`` or -1 when nothing arrived
-    packets: Packets
+    packets: Packets | OwnStatus
 
     @classmethod
     def nothing(cls, robots: int, roster: int, data_width: int = 0) -> Inbox:
@@ -168,5 +220,5 @@ class Allocator(ABC, Generic[S, P]):
         """One step for the batch: the new state and what the robots do."""
 
     @abstractmethod
-    def packets(self, state: S) -> Packets:
+    def packets(self, state: S) -> Packets | OwnStatus:
         """What the batch broadcasts after its step (empty for allocators that do not talk)."""

@@ -29,7 +29,7 @@ from rclpy.node import Node
 
 from aita_allocators import graph, warm_up
 from aita_allocators.algorithms import create, uses_nest
-from aita_allocators.core.interface import Context, Decision, Inbox, Packets
+from aita_allocators.core.interface import Context, Decision, Inbox, OwnStatus, Packets, whole_tables
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import convert, qos, status_rows
 from aita_allocators.ros.convert import Sensed
@@ -273,7 +273,7 @@ class RobotGroup:
                             demand_belief=np.concatenate([a.decision.demand_belief for a in answers]))
         packets = _NO_PACKETS
         if self.talks:
-            sent = [self.silent if a.packets is None else a.packets for a in answers]
+            sent = [self.silent if a.packets is None else whole_tables(a.packets, self.roster) for a in answers]
             packets = Packets(**{name: np.concatenate([getattr(p, name) for p in sent])
                                  for name in ("sender", "task", "state", "work", "heard", "data")})
         rows = status_rows.table(np.array([a.robot for a in answers], np.int64), np.array([a.live for a in answers]),
@@ -322,7 +322,7 @@ class Answer:
     robot: int
     live: bool
     decision: Decision  # a batch of one
-    packets: Packets | None  # its broadcast (one row), None when it broadcasts nothing
+    packets: Packets | OwnStatus | None  # its broadcast (one row), None when it broadcasts nothing
     pose: tuple[float, float, float]
     carrying: bool
     work: np.ndarray  # uint32 [3]

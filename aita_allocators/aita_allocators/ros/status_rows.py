@@ -20,7 +20,7 @@ from typing import Any
 import numba as nb
 import numpy as np
 
-from aita_allocators.core.interface import Decision, Packets
+from aita_allocators.core.interface import Decision, OwnStatus, Packets
 from aita_allocators.core.vocabulary import N_TASKS
 from aita_allocators.ros.cdr_bytes import CdrReader, CdrWriter, MalformedCdr
 from aita_msgs.msg import StatusRows
@@ -70,13 +70,20 @@ class StatusTable:
         return np.repeat(np.arange(len(self)), self.known_count)
 
 
-def table(robots: np.ndarray, live: np.ndarray, decision: Decision, packets: Packets, pose: np.ndarray,
-          carrying: np.ndarray, work: np.ndarray) -> StatusTable:
+def table(robots: np.ndarray, live: np.ndarray, decision: Decision, packets: Packets | OwnStatus,
+          pose: np.ndarray, carrying: np.ndarray, work: np.ndarray) -> StatusTable:
     """The rows of a batch: robot ``robots[i]``'s assignment is row ``i`` of ``decision``, its
     broadcast row ``i`` of ``packets`` (empty packets: the allocator broadcasts nothing)."""
     r = robots.shape[0]
     data = np.zeros((r, DATA_SLOTS))
-    if len(packets):
+    if isinstance(packets, OwnStatus):
+        # One entry per row at most (its sender, once noted): what the whole-roster form gives.
+        known = np.asarray(packets.heard, np.int64) >= 0
+        count = known.astype(np.int64)
+        ids, heard = np.asarray(packets.sender, np.int64)[known], np.asarray(packets.heard, np.int64)[known]
+        tasks, states, known_work = packets.task[known], packets.state[known], packets.work[known]
+        data[:, :packets.data.shape[1]] = packets.data
+    elif len(packets):
         # One layout and type of each, so that the kernel compiled by :func:`warm_up` serves.
         count, ids, tasks, states, known_work, heard = _known_entries(
             np.ascontiguousarray(packets.heard, np.int64), np.ascontiguousarray(packets.task, np.int8),

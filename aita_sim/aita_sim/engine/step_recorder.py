@@ -10,7 +10,7 @@ from typing import Protocol
 import numpy as np
 
 from aita_allocators.algorithms import uses_nest
-from aita_allocators.core.interface import Decision, Packets
+from aita_allocators.core.interface import Decision, OwnStatus, Packets
 from aita_allocators.ros import status_rows
 from aita_sim.config import Experiment
 from aita_sim.radio import RadioCounts
@@ -98,7 +98,8 @@ class StepRecorder:
         """The radio's counts of a step."""
         self._kept.radio_counts(step, counts)
 
-    def statuses(self, step: int, world: World, packets: Packets, decision: Decision, talking: np.ndarray) -> None:
+    def statuses(self, step: int, world: World, packets: Packets | OwnStatus, decision: Decision,
+                 talking: np.ndarray) -> None:
         """Every talking robot's broadcast, at the status decimation."""
         if step % self.exp.record.status_every:
             return

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from aita_allocators.core.aita import AitaState, aita_round
-from aita_allocators.core.interface import Inbox, NestReply
+from aita_allocators.core.interface import Inbox, NestReply, OwnStatus
 from aita_allocators.core.typed_config import build
 from aita_allocators.core.vocabulary import State
 
@@ -52,11 +52,14 @@ def test_own_status_packets_carry_only_the_senders_entry(make_allocator, observe
         state, _ = alloc.step(state, observe(step, ids, work=np.full((5, 3), step, np.uint32),
                                              inbox=Inbox((ids + 1) % 5, alloc.packets(state))))
     packets = alloc.packets(state)
+    assert isinstance(packets, OwnStatus) and (packets.sender == ids).all()
+    assert (packets.heard == 2).all() and (packets.work == 2).all()
+    tables = packets.tables(5)
     rows = np.arange(5)
     others = np.ones((5, 5), bool)
-    others[rows, packets.sender] = False
-    assert (packets.heard[others] == -1).all() and (packets.work[others] == 0).all()
-    assert (packets.heard[rows, packets.sender] == 2).all() and (packets.work[rows, packets.sender] == 2).all()
+    others[rows, ids] = False
+    assert (tables.heard[others] == -1).all() and (tables.work[others] == 0).all()
+    assert (tables.heard[rows, ids] == 2).all() and (OwnStatus.of(tables).work == packets.work).all()
 
 
 def test_a_receiver_refuses_a_second_packet_from_the_same_sender_within_its_window(make_allocator, observe) -> None:
@@ -83,12 +86,15 @@ def test_a_sender_not_heard_for_gone_after_steps_no_longer_counts(make_allocator
     ids = np.arange(2)
     state = alloc.initial_state(ids)
     state, _ = alloc.step(state, observe(0, ids))  # each notes itself, then hears the other
-    state, _ = alloc.step(state, observe(1, ids, inbox=Inbox(np.array([1, 0]), alloc.packets(state))))
-    assert state.memory.heard[0, 1] == 0
-    # Robot 1 works (core worker) in robot 0's table until 150 steps after it was last heard of.
-    state.memory.state[0, 1], state.memory.task[0, 1] = State.CORE_WORKER, 0
-    assert state.memory.supply(150, 150)[0, 0] == 1 + (state.memory.task[0, 0] == 0)
-    assert state.memory.supply(151, 150)[0, 0] == (state.memory.task[0, 0] == 0)
+    # Robot 1 says it works (a core worker on foraging) at step 0; robot 0 hears it at step 1.
+    said = alloc.packets(state)
+    said.task[1], said.state[1] = 0, State.CORE_WORKER
+    state, _ = alloc.step(state, observe(1, ids, inbox=Inbox(np.array([1, -1]), said)))
+    assert state.memory.heard[0, 1] == 0 and state.memory.task[0, 1] == 0
+    mine = int(state.memory.task[0, 0] == 0 and state.memory.state[0, 0] >= State.TEMP_WORKER)
+    # It counts in robot 0's supply until 150 steps after it was last heard of.
+    assert state.memory.supply(150, 150)[0, 0] == 1 + mine
+    assert state.memory.supply(151, 150)[0, 0] == mine
 
 
 def test_rounds_while_carrying_let_a_carrier_change_its_aita_state(make_allocator, observe) -> None:

@@ -110,12 +110,9 @@ def test_both_recorders_write_the_same_bytes(tmp_path: Path, allocator: str) -> 
     assert different == [], different[:5]
 
 
-@pytest.mark.parametrize("allocator", ["caita", "daita", "gta", "psi", "rnd", "threshold"])
-def test_the_thesis_profile_runs_alike_in_both_engines(tmp_path: Path, allocator: str) -> None:
-    """configs/thesis_code.yaml (holds, waits, random walks, own-status gossip, ...): long
-    enough for foragers to drop after their waits and processors to hold and carry."""
-    args = ["thesis_code.yaml", "--allocator", allocator, "--robots", "8", "--steps", "900",
-            "--set", "run.target_processed=null", "--quiet", "--no-figures"]
+def summaries_alike(tmp_path: Path, args: list[str]) -> dict:
+    """Run ``args`` in both engines; their summaries must agree on everything but the engine
+    and the wall time. Returns the ROS run's summary."""
     ros = aita("run", "--engine", "ros", *args, "--out", str(tmp_path / "ros"))
     assert ros.returncode == 0, ros.stderr[-3000:]
     inproc = aita("run", "--engine", "inproc", *args, "--out", str(tmp_path / "inproc"))
@@ -123,6 +120,26 @@ def test_the_thesis_profile_runs_alike_in_both_engines(tmp_path: Path, allocator
     a, b = json.loads(ros.stdout), json.loads(inproc.stdout)
     for key in set(a) - {"engine", "wall_s"}:
         assert a[key] == b[key], (key, a[key], b[key])
+    return a
+
+
+@pytest.mark.parametrize("allocator", ["gta", "psi", "threshold"])
+def test_own_status_gossip_runs_alike_in_both_engines(tmp_path: Path, allocator: str) -> None:
+    """Own-status packets: compact in the in-process engine, whole-roster rows on the wire
+    (that know their sender only); the robots believe the same either way."""
+    args = [*SHORT, "--allocator", allocator, "--set", f"allocators.{allocator}.gossip=own_status",
+            "--set", "run.gone_after=40"]
+    a = summaries_alike(tmp_path, args)
+    assert a["steps"] == 150
+
+
+@pytest.mark.parametrize("allocator", ["caita", "daita", "gta", "psi", "rnd", "threshold"])
+def test_the_thesis_profile_runs_alike_in_both_engines(tmp_path: Path, allocator: str) -> None:
+    """configs/thesis_code.yaml (holds, waits, random walks, own-status gossip, ...): long
+    enough for foragers to drop after their waits and processors to hold and carry."""
+    args = ["thesis_code.yaml", "--allocator", allocator, "--robots", "8", "--steps", "900",
+            "--set", "run.target_processed=null", "--quiet", "--no-figures"]
+    a = summaries_alike(tmp_path, args)
     assert a["steps"] == 900 and a["total_distance_m"] > 0
 
 
