@@ -88,8 +88,8 @@ class Medium:
         receivers = np.flatnonzero(listening)
         if senders.size == 0 or receivers.size == 0:
             return Delivery(np.full(n, -1, np.int64))
-        out, tally = _broadcast(self.rng.seed_key, step, senders, receivers, np.asarray(positions, np.float64),
-                                self.params.comm_range ** 2, self.params.p_noise, n)
+        out, tally = _deliver(self.rng.seed_key, step, senders, receivers, np.asarray(positions, np.float64),
+                              self.params.comm_range, self.params.p_noise, n)
         sent, lost, out_of_range, arrived, delivered = tally.tolist()
         return Delivery(out, RadioCounts(sent=sent, lost=lost, out_of_range=out_of_range,
                                          dropped_capacity=arrived - delivered, delivered=delivered))
@@ -147,6 +147,127 @@ def _broadcast(seed_key: np.uint64, step: int, senders: np.ndarray, receivers: n
         tally[1] += lost
         tally[2] += out_of_range
         tally[3] += sent - out_of_range - lost
+        if best >= 0:
+            out[r] = best
+            tally[4] += 1
+    return out, tally
+
+
+# Cells per range (a receiver scans the 5 x 5 cells around it: 6.25 r^2 of senders against
+# 9 r^2 for cells of a whole range), cells per axis at most, and the cells a grid must have
+# before it pays (measured: below it most receivers scan most senders, slower than the
+# plain pass over every pair).
+_CELLS_PER_RANGE = 2
+_MAX_CELLS_PER_AXIS = 1024
+_CELLS_WORTH_IT = 30
+
+
+@nb.njit(cache=True)
+def cell_size(senders: np.ndarray, positions: np.ndarray, comm_range: float) -> float:
+    """The side of the grid's cells for this step's senders, or 0 when the plain pass over
+    every pair is the cheaper one. A cell is never narrower than its share of the range (a
+    receiver's senders in range lie in the cells around it), a hair wider so that rounding at
+    a cell's edge cannot hide one."""
+    if senders.shape[0] < 2:
+        return 0.0
+    x0 = x1 = positions[senders[0], 0]
+    y0 = y1 = positions[senders[0], 1]
+    for s in senders:
+        x0, x1 = min(x0, positions[s, 0]), max(x1, positions[s, 0])
+        y0, y1 = min(y0, positions[s, 1]), max(y1, positions[s, 1])
+    cell = max(comm_range / _CELLS_PER_RANGE * (1.0 + 1e-6) + 1e-9, max(x1 - x0, y1 - y0) / (_MAX_CELLS_PER_AXIS - 1))
+    cells = (np.floor((x1 - x0) / cell) + 1) * (np.floor((y1 - y0) / cell) + 1)
+    return cell if cells >= _CELLS_WORTH_IT else 0.0
+
+
+@nb.njit(cache=True)
+def _deliver(seed_key: np.uint64, step: int, senders: np.ndarray, receivers: np.ndarray, positions: np.ndarray,
+             comm_range: float, p_noise: float, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """A step's deliveries by the cheaper of the two passes (the same results)."""
+    cell = cell_size(senders, positions, comm_range)
+    if cell > 0:
+        return _broadcast_by_cells(seed_key, step, senders, receivers, positions, comm_range ** 2, p_noise, n, cell)
+    return _broadcast(seed_key, step, senders, receivers, positions, comm_range ** 2, p_noise, n)
+
+
+@nb.njit(cache=True)
+def _broadcast_by_cells(seed_key: np.uint64, step: int, senders: np.ndarray, receivers: np.ndarray,
+                        positions: np.ndarray, range2: float, p_noise: float, n: int,
+                        cell: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_broadcast`'s deliveries and tallies, each receiver looking only at the senders
+    of the grid cells around it (the others are out of range: counted, never drawn).
+    The draws are keyed by pair, so which pairs are drawn changes no draw; a tie in priority
+    goes to the first row, as there."""
+    out = np.full(n, -1, np.int64)
+    tally = np.zeros(5, np.int64)
+    m = senders.shape[0]
+    x0, y0 = positions[senders[0], 0], positions[senders[0], 1]
+    x1, y1 = x0, y0
+    for row in range(m):
+        x0, y0 = min(x0, positions[senders[row], 0]), min(y0, positions[senders[row], 1])
+        x1, y1 = max(x1, positions[senders[row], 0]), max(y1, positions[senders[row], 1])
+    cell = max(cell, max(x1 - x0, y1 - y0) / (_MAX_CELLS_PER_AXIS - 1))  # at most so many cells per axis
+    gx = gy = 1
+    cx, cy = np.empty(m, np.int64), np.empty(m, np.int64)
+    for row in range(m):
+        cx[row] = int((positions[senders[row], 0] - x0) / cell)
+        cy[row] = int((positions[senders[row], 1] - y0) / cell)
+        gx, gy = max(gx, cx[row] + 1), max(gy, cy[row] + 1)
+    # The senders sorted by cell (a counting sort, rows in order within a cell).
+    start = np.zeros(gx * gy + 1, np.int64)
+    for row in range(m):
+        start[cx[row] * gy + cy[row] + 1] += 1
+    for c in range(gx * gy):
+        start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    order = np.empty(m, np.int64)
+    for row in range(m):
+        c = cx[row] * gy + cy[row]
+        order[fill[c]] = row
+        fill[c] += 1
+    sx, sy, srow, sid = np.empty(m), np.empty(m), np.empty(m, np.int64), np.empty(m, np.int64)
+    loss_key, priority_key = np.empty(m, np.uint64), np.empty(m, np.uint64)
+    loss_base, priority_base = stream_key(seed_key, _LOSS, step), stream_key(seed_key, _CAPACITY, step)
+    sent_by = np.zeros(n, np.int64)  # rows each robot sends (it does not hear its own)
+    for k in range(m):
+        row = order[k]
+        s = senders[row]
+        sx[k], sy[k], srow[k], sid[k] = positions[s, 0], positions[s, 1], row, s
+        loss_key[k], priority_key[k] = loss_base ^ robot_key(s), priority_base ^ robot_key(s)
+        sent_by[s] += 1
+    reach = int(np.ceil(np.sqrt(range2) / cell))  # cells a range spans
+    priority = np.empty(m)
+    for r in receivers:
+        rx, ry, receiver = positions[r, 0], positions[r, 1], other_key(r)
+        ix, iy = int(np.floor((rx - x0) / cell)), int(np.floor((ry - y0) / cell))
+        near_count = lost = 0
+        best, best_priority = -1, -1.0
+        # Cells sort by column, then row: a column's cells around the receiver are one run.
+        low, high = max(iy - reach, 0), min(iy + reach + 1, gy)
+        for ax in range(max(ix - reach, 0), min(ix + reach + 1, gx)):
+            if low >= high:
+                break
+            lo, hi = start[ax * gy + low], start[ax * gy + high]
+            # Slices, not offsets: over a view the loop compiles to vector instructions (~3x).
+            xs, ys, ids, rows = sx[lo:hi], sy[lo:hi], sid[lo:hi], srow[lo:hi]
+            losses, priorities, drawn_at = loss_key[lo:hi], priority_key[lo:hi], priority[lo:hi]
+            for q in range(hi - lo):  # branch-free, as in the plain pass
+                dx, dy = xs[q] - rx, ys[q] - ry
+                near = (dx * dx + dy * dy <= range2) & (ids[q] != r)
+                kept = uniform_of(losses[q] ^ receiver, 0) >= p_noise
+                drawn = uniform_of(priorities[q] ^ receiver, 0)
+                near_count += near
+                lost += near & (not kept)
+                drawn_at[q] = drawn if near and kept else -1.0
+            for q in range(hi - lo):
+                p = drawn_at[q]
+                if p > best_priority or (p == best_priority and p >= 0.0 and rows[q] < best):
+                    best, best_priority = rows[q], p
+        sent = m - sent_by[r]
+        tally[0] += sent
+        tally[1] += lost
+        tally[2] += sent - near_count
+        tally[3] += near_count - lost
         if best >= 0:
             out[r] = best
             tally[4] += 1

@@ -3,9 +3,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from aita_allocators.core.random import CounterRandom, Stream
-from aita_sim.radio import Medium, RadioParams
+from aita_sim.radio import Medium, RadioParams, _broadcast, _broadcast_by_cells, cell_size
 
 
 def medium(p_noise=0.3, comm_range=13.0, seed=0) -> Medium:
@@ -72,3 +74,41 @@ def test_delivery_does_not_depend_on_row_order() -> None:
 def test_caita_legs_are_lost_at_p_noise() -> None:
     ok = medium(0.3).leg(0, np.arange(20_000), Stream.REPORT_LOSS)
     assert abs(ok.mean() - 0.7) < 0.015
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 300), side=st.floats(1.0, 200.0),
+       comm_range=st.sampled_from([0.0, 0.5, 3.0, 13.0, 40.0]), p_noise=st.sampled_from([0.0, 0.3, 1.0]))
+def test_the_grid_of_cells_delivers_what_the_pass_over_every_pair_does(seed, n, side, comm_range, p_noise) -> None:
+    """Senders sorted into cells: the same packet per receiver and the same counts as
+    drawing every pair, whatever the density, range and loss."""
+    rng = np.random.default_rng(seed)
+    pos = rng.uniform(0, side, (n, 2))
+    pos[rng.integers(0, n, n // 5)] = pos[0]  # robots on top of each other
+    senders = np.sort(rng.choice(n, size=int(rng.integers(1, n + 1)), replace=False))
+    receivers = np.flatnonzero(rng.random(n) < 0.9)
+    args = (np.uint64(seed), 7, senders.astype(np.int64), receivers.astype(np.int64), pos, comm_range ** 2,
+            p_noise, n)
+    plain, plain_tally = _broadcast(*args)
+    # Cells of half the range (what the medium takes), of the range, and wider than it.
+    for width in (comm_range / 2, comm_range, max(comm_range, side / 7)):
+        cell = width * (1 + 1e-6) + 1e-9
+        by_cells, tally = _broadcast_by_cells(*args, cell)
+        np.testing.assert_array_equal(by_cells, plain)
+        np.testing.assert_array_equal(tally, plain_tally)
+
+
+def test_a_large_sparse_swarm_goes_by_cells_and_hears_only_its_neighbours() -> None:
+    """10,000 robots over 160 m x 110 m, range 13 m: the medium takes the grid and a receiver
+    never gets a packet from beyond the range."""
+    rng = np.random.default_rng(3)
+    pos = rng.uniform(0, 1, (10_000, 2)) * [160.0, 110.0]
+    assert cell_size(np.arange(10_000), pos, 13.0) > 13.0 / 2
+    assert cell_size(np.arange(40), pos[:40] / 16, 13.0) == 0  # 40 robots in 10 m x 7 m: every pair
+    d = medium(0.3, comm_range=13.0).broadcast(2, np.arange(10_000), pos, np.ones(10_000, bool))
+    got = np.flatnonzero(d.packet >= 0)
+    assert got.size > 9_900
+    assert (np.hypot(*(pos[got] - pos[d.packet[got]]).T) <= 13.0).all()
+    c = d.counts
+    assert c.sent == 10_000 * 9_999 == c.lost + c.out_of_range + c.dropped_capacity + c.delivered
+    assert 0.95 < c.out_of_range / c.sent < 0.99  # pi 13^2 / (160 x 110) of the pairs are in range

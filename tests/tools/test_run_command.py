@@ -197,9 +197,11 @@ def test_bench_measures_one_row_per_case_and_what_recording_keeps(tmp_path: Path
     result = aita("bench", "--json", "--robots", "40", "--allocator", "gta", "--steps", "30", "--out", str(tmp_path))
     assert result.returncode == 0, result.stderr
     rows = [json.loads(line) for line in result.stdout.splitlines()]
-    assert [r["allocator"] for r in rows] == ["gta"]  # one row per case
+    # One row per case: the whole-table gossip, and the own-status variant naming itself.
+    assert [(r["allocator"], r.get("set")) for r in rows] == [("gta", None),
+                                                              ("gta", ["allocators.gta.gossip=own_status"])]
     result = aita("bench", "--json", "--robots", "40", "--allocator", "daita", "--steps", "30", "--out", str(tmp_path))
     rows = [json.loads(line) for line in result.stdout.splitlines()]
     recorded = [r for r in rows if r.get("recorded")]
-    assert len(rows) == 2 and len(recorded) == 1
+    assert len(rows) == 3 and len(recorded) == 1 and "set" not in recorded[0]
     assert 0 < recorded[0]["recorded_share"] and recorded[0]["unrecorded_steps_per_s"] > 0

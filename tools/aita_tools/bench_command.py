@@ -1,7 +1,8 @@
 """``aita bench``: how fast the engines step, as JSON (a benchmark, not a test).
 
-In-process cases: every allocator at 40 robots (avoidance on), and DAITA and RND at
-100, RND at 1,000 and 10,000 robots, in arenas grown at equal density (arena scaled by
+In-process cases: every allocator at 40 robots (avoidance on), DAITA and RND at 100, RND at
+1,000 and 10,000, CAITA at 10,000, and the own-status gossip of GTA, DAITA, PSI and response
+threshold at 40, 1,000 and 10,000 robots, in arenas grown at equal density (arena scaled by
 sqrt(N / 40), resources by N / 40). Recording is off: this measures stepping; one more row
 measures DAITA at 40 robots recording its bag as a run does, beside the same unrecorded.
 """
@@ -18,15 +19,24 @@ from typing import Any
 from aita_tools.config_files import load_experiment
 from aita_tools.errors import UserError
 
+Case = tuple[int, str, tuple[str, ...]]  # robots, allocator, the case's own overrides
+
+# Own-status gossip: the variant of the talking allocators whose step does not grow with the
+# swarm (their whole-table gossip does, by what it is: every packet a table of N robots).
+OWN_STATUS = ("gta", "daita", "psi", "threshold")
+
 # Beyond every allocator at 40 robots: the swarm sizes measured by default.
-LARGER_CASES = [(100, "daita"), (100, "rnd"), (1000, "rnd"), (10000, "rnd")]
+LARGER_CASES: list[Case] = [
+    (100, "daita", ()), (100, "rnd", ()), (1000, "rnd", ()), (10000, "rnd", ()), (10000, "caita", ()),
+    *((robots, name, (f"allocators.{name}.gossip=own_status",)) for name in OWN_STATUS for robots in (40, 1000, 10000)),
+]
 
 
-def inproc_cases() -> list[tuple[int, str]]:
+def inproc_cases() -> list[Case]:
     """The in-process cases: every registered allocator at 40 robots, then larger swarms."""
     from aita_allocators.algorithms import available
 
-    return [(40, name) for name in sorted(available())] + LARGER_CASES
+    return [(40, name, ()) for name in sorted(available())] + LARGER_CASES
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -156,16 +166,18 @@ def main(args: argparse.Namespace) -> int:
                 wanted = {int(v) for v in args.robots.split(",")}
             except ValueError:
                 raise UserError(f"--robots: expected comma-separated integers, got {args.robots!r}") from None
-            cases = [c for c in cases if c[0] in wanted] or [(n, args.allocator or "rnd") for n in sorted(wanted)]
+            cases = [c for c in cases if c[0] in wanted] or [(n, args.allocator or "rnd", ()) for n in sorted(wanted)]
         if args.allocator:
-            cases = [c for c in cases if c[1] == args.allocator] or [(c[0], args.allocator) for c in cases]
-        cases = list(dict.fromkeys(cases))  # one row per case, in order
+            cases = [c for c in cases if c[1] == args.allocator] or [(c[0], args.allocator, ()) for c in cases]
         overrides = tuple(args.set)
+        if overrides:  # the user's variant instead of the cases' own
+            cases = [(robots, allocator, ()) for robots, allocator, _ in cases]
+        cases = list(dict.fromkeys(cases))  # one row per case, in order
         load_experiment("default.yaml", list(overrides))  # a bad override: one line, before any case
         rows = []
-        for robots, allocator in cases:
+        for robots, allocator, own in cases:
             steps = args.steps or (2000 if robots <= 100 else 400 if robots <= 1000 else 60)
-            rows.append(measure_inproc(robots, allocator, steps, overrides))
+            rows.append(measure_inproc(robots, allocator, steps, own + overrides))
             row = rows[-1]
             if args.json:
                 print(json.dumps(row), flush=True)
@@ -174,7 +186,7 @@ def main(args: argparse.Namespace) -> int:
                       f"{row['steps_per_s']:>10.1f} steps/s "
                       f"{row['robot_steps_per_s']:>12.0f} robot-steps/s {row['us_per_robot_step']:>7.2f} us/robot-step",
                       flush=True)
-        if (40, "daita") in cases:
+        if (40, "daita", ()) in cases:
             # What recording costs, on the README's main job (experiment 1, DAITA, 40 robots).
             row = measure_recorded(40, "daita", args.steps or 2000, overrides)
             rows.append(row)

@@ -85,8 +85,9 @@ class OwnStatusTable(GossipTable):
 
     def supply(self, step: int, gone_after: int) -> np.ndarray:
         """[B, 3]: believed robots working on each task."""
-        if gone_after != self.gone_after or step - gone_after - 1 < self.clock[0]:
-            # Another horizon, or a step before what was already forgotten: the pass.
+        if gone_after != self.gone_after or max(step - gone_after - 1, -1) < self.clock[0]:
+            # Another horizon, or a step before what was already forgotten (nothing is before
+            # step 0): the pass.
             return super().supply(step, gone_after)
         self._expire(step)
         out = _own_supply(self.robot_ids, step, gone_after, self.task, self.state, self.heard, self.supply_others,

@@ -96,3 +96,35 @@ def test_a_ring_too_short_for_gone_after_falls_back_to_the_pass_and_stays_exact(
         whole.refresh(Inbox(packet, said.tables(roster)), step, np.zeros(roster, np.int8), rest, work, DEMAND)
         assert np.array_equal(own.supply(step, gone_after), whole.supply(step, gone_after))
     assert own.by_pass[0]
+
+
+def test_a_run_of_own_status_news_never_needs_the_pass(monkeypatch) -> None:
+    """News as a run brings it (each packet noted the step before, one per robot per step):
+    supply always comes from the sums, never from a pass over the roster, and is right."""
+    from aita_allocators.core import gossip_table, own_status_table
+
+    def no_pass(*args, **kwargs):
+        raise AssertionError("a pass over the roster")
+
+    monkeypatch.setattr(own_status_table, "_supply", no_pass)
+    monkeypatch.setattr(GossipTable, "supply", no_pass)
+    roster, gone_after = 30, 25
+    rng = np.random.default_rng(5)
+    ids = np.arange(roster)
+    own = OwnStatusTable.initial_own(ids, roster, gone_after)
+    whole = GossipTable.initial(ids, roster)
+    work = np.zeros((roster, N_TASKS), np.uint32)
+    said = own.packets()
+    for step in range(200):
+        packet = rng.integers(-1, roster, roster)
+        packet[packet == ids] = -1
+        packet[rng.random(roster) < 0.3] = -1  # a third hear nothing (silence: entries expire)
+        task = rng.integers(NO_TASK, N_TASKS, roster).astype(np.int8)
+        state = rng.integers(0, int(State.CORE_WORKER) + 1, roster).astype(np.int8)
+        own.refresh(Inbox(packet, said), step, task, state, work, DEMAND)
+        whole.refresh(Inbox(packet, said.tables(roster)), step, task, state, work, DEMAND)
+        expected = gossip_table._supply(whole.task, whole.state, whole.heard, step, gone_after, N_TASKS,
+                                        int(State.TEMP_WORKER))
+        assert np.array_equal(own.supply(step, gone_after), expected)
+        said = own.packets()
+    assert not own.by_pass.any()
