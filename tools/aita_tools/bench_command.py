@@ -1,8 +1,8 @@
 """``aita bench``: how fast the engines step, as JSON (a benchmark, not a test).
 
 In-process cases: every allocator at 40 robots (avoidance on), DAITA and RND at 100, RND at
-1,000 and 10,000, CAITA at 10,000, and the own-status gossip of GTA, DAITA, PSI and response
-threshold at 40, 1,000 and 10,000 robots, in arenas grown at equal density (arena scaled by
+1,000 and 10,000, CAITA at 10,000, and the own-status gossip of GTA, DAITA, PSI, response
+threshold and CBAA at 40, 1,000 and 10,000 robots, in arenas grown at equal density (arena scaled by
 sqrt(N / 40), resources by N / 40). Recording is off: this measures stepping; one more row
 measures DAITA at 40 robots recording its bag as a run does, beside the same unrecorded.
 """
@@ -23,7 +23,7 @@ Case = tuple[int, str, tuple[str, ...]]  # robots, allocator, the case's own ove
 
 # Own-status gossip: the variant of the talking allocators whose step does not grow with the
 # swarm (their whole-table gossip does, by what it is: every packet a table of N robots).
-OWN_STATUS = ("gta", "daita", "psi", "threshold")
+OWN_STATUS = ("gta", "daita", "psi", "threshold", "cbaa")
 
 # Beyond every allocator at 40 robots: the swarm sizes measured by default.
 LARGER_CASES: list[Case] = [

@@ -24,13 +24,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
+import numba as nb
 import numpy as np
 
 from aita_allocators.core.gossip import Belief, TaskGossipAllocator, TaskState
 from aita_allocators.core.gossip_table import GossipTable
 from aita_allocators.core.interface import Observation
 from aita_allocators.core.typed_config import require, sub
-from aita_allocators.core.vocabulary import N_TASKS, NO_TASK, is_working
+from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_TASKS, NO_TASK
 
 
 @dataclass(frozen=True)
@@ -47,14 +48,6 @@ class CbaaParams:
     def validate(self, prefix: str) -> None:
         require(self.round_period >= 1, sub(prefix, "round_period"), "must be >= 1 step")
         require(self.stickiness >= 0, sub(prefix, "stickiness"), "must be >= 0")
-
-
-def bids(work: np.ndarray, holding: np.ndarray, roster: int, stickiness: float) -> np.ndarray:
-    """[..., N, T] bid of every robot for every task: delivered units there, the holder's
-    stickiness, and a tie-break that prefers higher ids (unique per robot)."""
-    ids = np.arange(roster)
-    held = (holding[..., None] == np.arange(N_TASKS)) & (holding[..., None] >= 0)
-    return work.astype(np.float64) + stickiness * held + ids[:, None] / (roster + 1.0) * 1e-3
 
 
 class Cbaa(TaskGossipAllocator[CbaaParams]):
@@ -74,28 +67,53 @@ class Cbaa(TaskGossipAllocator[CbaaParams]):
         return state
 
     def _auction(self, memory: GossipTable, belief: Belief, obs: Observation) -> np.ndarray:
-        """Each hosted robot's slot after one consensus + auction round on its own view."""
-        params = self.params
-        n = self.context.roster
-        batch = np.arange(obs.robot_ids.shape[0])
-        me = obs.robot_ids
-        slots = np.ceil(np.maximum(belief.demand, 0.0) - 1e-9)  # [B, T]
-        counted = belief.counted()
-        holding = np.where(counted & is_working(memory.state), memory.task, NO_TASK)  # [B, N]
-        bid = bids(memory.work, holding, n, params.stickiness)  # [B, N, T]
-        holds = holding[..., None] == np.arange(N_TASKS)  # [B, N, T]
-        my_bid = bid[batch, me]  # [B, T]
-        my_task = holding[batch, me]
+        """Each hosted robot's slot after one consensus + auction round on its own view (one
+        compiled pass over each row of the table: the array form made [B, N, 3] temporaries)."""
+        return _round(np.asarray(obs.robot_ids, np.int64), np.asarray(belief.demand, np.float64), memory.task,
+                      memory.state, memory.work, memory.heard, belief.step, belief.gone_after,
+                      float(self.params.stickiness), self.context.roster, FIRST_WORKING_STATE)
+
+
+@nb.njit(cache=True)
+def _round(robot_ids: np.ndarray, demand: np.ndarray, task: np.ndarray, state: np.ndarray, work: np.ndarray,
+           heard: np.ndarray, step: int, gone_after: int, stickiness: float, roster: int,
+           working_from: int) -> np.ndarray:
+    """Consensus then auction for each row b (robot ``robot_ids[b]``) on the robots its table
+    counts as holding a task. A bid for task t: delivered units there, plus ``stickiness`` for
+    the task held, plus ``id / (roster + 1) * 1e-3`` (unique per robot: higher ids win ties)."""
+    out = np.full(robot_ids.shape[0], NO_TASK, np.int8)
+    slots, my_bid, score = np.empty(N_TASKS), np.empty(N_TASKS), np.empty(N_TASKS)
+    better, holders = np.zeros(N_TASKS, np.int64), np.zeros(N_TASKS, np.int64)
+    for b in range(robot_ids.shape[0]):
+        me = robot_ids[b]
+        h = heard[b, me]
+        counted = h >= 0 and step - h <= gone_after
+        my_task = task[b, me] if counted and state[b, me] >= working_from else NO_TASK
+        for t in range(N_TASKS):
+            slots[t] = np.ceil(max(demand[b, t], 0.0) - 1e-9)
+            held = stickiness if my_task == t and my_task >= 0 else 0.0
+            my_bid[t] = (float(work[b, me, t]) + held) + me / (roster + 1.0) * 1e-3
+            better[t] = holders[t] = 0
         # Consensus: how many holders of each task outbid me there.
-        others = holds.copy()
-        others[batch, me] = False
-        better = (others & (bid > my_bid[:, None, :])).sum(axis=1)  # [B, T]
-        holders = others.sum(axis=1)  # [B, T]
-        keeps = (my_task >= 0) & (better[batch, np.clip(my_task, 0, None)] < slots[batch, np.clip(my_task, 0, None)])
+        for j in range(task.shape[1]):
+            hj = heard[b, j]
+            if j == me or hj < 0 or step - hj > gone_after or state[b, j] < working_from or task[b, j] < 0:
+                continue
+            t = task[b, j]
+            holders[t] += 1
+            if (float(work[b, j, t]) + stickiness) + j / (roster + 1.0) * 1e-3 > my_bid[t]:
+                better[t] += 1
+        if my_task >= 0 and better[my_task] < slots[my_task]:
+            out[b] = my_task
+            continue
         # Auction: the tasks where I would win a slot (a free one, or by beating the lowest winner).
-        winnable = (holders < slots) | (better < slots)
-        free_slots = slots - holders
-        score = np.where(winnable, free_slots * 1e6 + my_bid, -np.inf)
-        choice = np.argmax(score, axis=1)
-        bidding = np.isfinite(score[batch, choice])
-        return np.where(keeps, my_task, np.where(bidding, choice, NO_TASK)).astype(np.int8)
+        for t in range(N_TASKS):
+            winnable = holders[t] < slots[t] or better[t] < slots[t]
+            score[t] = (slots[t] - holders[t]) * 1e6 + my_bid[t] if winnable else -np.inf
+        choice = 0
+        for t in range(1, N_TASKS):
+            if score[t] > score[choice]:
+                choice = t
+        if np.isfinite(score[choice]):
+            out[b] = choice
+    return out
