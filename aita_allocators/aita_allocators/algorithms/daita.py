@@ -4,10 +4,10 @@ refreshed by gossip (every packet carries the sender's whole memory).
 
 ``gossip: own_status`` is the thesis program's messaging instead: a packet carries only its
 sender's own task, state and cumulative work (:class:`OwnStatus`; the table then keeps its
-sums as it goes, so a step costs the same at any swarm size), and a receiver takes a given sender at most once
-per window of ``accept_window`` .. ``accept_window`` + N steps (drawn anew at each accepted
-packet); with ``gone_after: 150`` and ``round_period: 1``, ``rounds_while_carrying: true``
-it is the thesis' DAITA.
+sums as it goes, so a step costs the same at any swarm size), and a receiver takes a given
+sender at most once per window of ``accept_window`` .. ``accept_window`` + N steps (drawn
+anew at each accepted packet); with ``gone_after: 150``, ``round_period: 1`` and
+``rounds_while_carrying: true`` it is the thesis' DAITA.
 """
 from __future__ import annotations
 
