@@ -36,9 +36,15 @@ class Packets:
     @classmethod
     def empty(cls, roster: int, data_width: int = 0) -> Packets:
         """No packets at all."""
-        return cls(sender=np.zeros(0, np.int64), task=np.zeros((0, roster), np.int8),
-                   state=np.zeros((0, roster), np.int8), work=np.zeros((0, roster, N_TASKS), np.uint32),
-                   heard=np.zeros((0, roster), np.int64), data=np.zeros((0, data_width)))
+        return cls.knowing_nobody(np.zeros(0, np.int64), roster, np.zeros((0, data_width)))
+
+    @classmethod
+    def knowing_nobody(cls, sender: np.ndarray, roster: int, data: np.ndarray) -> Packets:
+        """One packet per sender whose table has heard of nobody (new arrays, to be filled in)."""
+        p = sender.shape[0]
+        return cls(sender=np.asarray(sender, np.int64).copy(), task=np.full((p, roster), -1, np.int8),
+                   state=np.zeros((p, roster), np.int8), work=np.zeros((p, roster, N_TASKS), np.uint32),
+                   heard=np.full((p, roster), -1, np.int64), data=np.array(data, np.float64))
 
     def __len__(self) -> int:
         return int(self.sender.shape[0])
@@ -85,10 +91,8 @@ class OwnStatus:
 
     def tables(self, roster: int) -> Packets:
         """The whole-roster form: each row's table knows its sender only."""
-        p, rows, sender = len(self), np.arange(len(self)), np.asarray(self.sender, np.int64)
-        out = Packets(sender=sender.copy(), task=np.full((p, roster), -1, np.int8),
-                      state=np.zeros((p, roster), np.int8), work=np.zeros((p, roster, N_TASKS), np.uint32),
-                      heard=np.full((p, roster), -1, np.int64), data=self.data.copy())
+        rows, sender = np.arange(len(self)), np.asarray(self.sender, np.int64)
+        out = Packets.knowing_nobody(sender, roster, self.data)
         out.task[rows, sender], out.state[rows, sender] = self.task, self.state
         out.work[rows, sender], out.heard[rows, sender] = self.work, self.heard
         return out

@@ -57,11 +57,8 @@ class OwnStatusTable(GossipTable):
 
     def merge(self, inbox: Inbox) -> None:
         """Fold each robot's delivered packet's own entry into its table, in place."""
-        own = OwnStatus.of(inbox.packets)
-        _take(np.asarray(inbox.packet, np.int64), np.asarray(own.sender, np.int64), np.asarray(own.task, np.int8),
-              np.asarray(own.state, np.int8), np.asarray(own.work, np.uint32), np.asarray(own.heard, np.int64),
-              self.robot_ids, self.task, self.state, self.work, self.heard, self.work_total, self.supply_others,
-              self.ring, self.by_pass, self.clock, FIRST_WORKING_STATE)
+        _take(*_delivered(inbox), self.robot_ids, self.task, self.state, self.work, self.heard, self.work_total,
+              self.supply_others, self.ring, self.by_pass, self.clock, FIRST_WORKING_STATE)
 
     def note_self(self, step: int, task: np.ndarray, state: np.ndarray, work: np.ndarray) -> None:
         """Each robot knows itself exactly and first-hand, now."""
@@ -73,12 +70,9 @@ class OwnStatusTable(GossipTable):
         """Forget what fell out of ``gone_after``, :meth:`merge`, :meth:`note_self`, then
         :meth:`demand`, in one compiled call: the whole-roster table's results, at a cost that
         does not grow with it."""
-        own = OwnStatus.of(inbox.packets)
-        return _refresh(step - self.gone_after - 1, np.asarray(inbox.packet, np.int64),
-                        np.asarray(own.sender, np.int64), np.asarray(own.task, np.int8),
-                        np.asarray(own.state, np.int8), np.asarray(own.work, np.uint32),
-                        np.asarray(own.heard, np.int64), self.robot_ids, step, np.asarray(task, np.int8),
-                        np.asarray(state, np.int8), np.asarray(work, np.uint32), self.task, self.state, self.work,
+        return _refresh(step - self.gone_after - 1, *_delivered(inbox), self.robot_ids, step,
+                        np.asarray(task, np.int8), np.asarray(state, np.int8), np.asarray(work, np.uint32),
+                        self.task, self.state, self.work,
                         self.heard, self.work_total, self.supply_others, self.ring, self.by_pass, self.clock,
                         FIRST_WORKING_STATE, float(params.initial[0]), float(params.initial[1]),
                         float(params.initial[2]), growth(params, step))
@@ -113,6 +107,14 @@ class OwnStatusTable(GossipTable):
     def _expire(self, step: int) -> None:
         _expire(step - self.gone_after - 1, self.ring, self.task, self.state, self.heard, self.supply_others,
                 self.clock, FIRST_WORKING_STATE)
+
+
+def _delivered(inbox: Inbox) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """What the kernels take of an inbox: each robot's packet row, then the packets' own
+    entries (sender, task, state, work, heard), each in the one dtype they are compiled for."""
+    own = OwnStatus.of(inbox.packets)
+    return (np.asarray(inbox.packet, np.int64), np.asarray(own.sender, np.int64), np.asarray(own.task, np.int8),
+            np.asarray(own.state, np.int8), np.asarray(own.work, np.uint32), np.asarray(own.heard, np.int64))
 
 
 @nb.njit(cache=True)

@@ -203,10 +203,8 @@ class RobotGroup:
         self.robot_ids = np.array(self.robots, np.int64)
         self.pending: dict[int, dict[int, Answer]] = {}
         # What a robot that broadcasts nothing this step sends (no gossip entries).
-        self.silent = Packets(sender=np.zeros(1, np.int64), task=np.full((1, self.roster), -1, np.int8),
-                              state=np.zeros((1, self.roster), np.int8),
-                              work=np.zeros((1, self.roster, 3), np.uint32), heard=np.full((1, self.roster), -1),
-                              data=np.zeros((1, host.allocator.data_width)))
+        self.silent = Packets.knowing_nobody(np.zeros(1, np.int64), self.roster,
+                                             np.zeros((1, host.allocator.data_width)))
         self.status_pub: Any = None
         self.talks = host.talks
         self.rejected = Rejections(host.get_logger())

@@ -261,10 +261,7 @@ class RowsReader:
 
 def packets_of(rows: StatusTable, roster: int, data_width: int) -> Packets:
     """The broadcasts of the rows as the allocators take them (the inverse of :func:`table`)."""
-    p = len(rows)
-    packets = Packets(sender=rows.robot_id.copy(), task=np.full((p, roster), -1, np.int8),
-                      state=np.zeros((p, roster), np.int8), work=np.zeros((p, roster, N_TASKS), np.uint32),
-                      heard=np.full((p, roster), -1, np.int64), data=rows.allocator_data[:, :data_width].copy())
+    packets = Packets.knowing_nobody(rows.robot_id, roster, rows.allocator_data[:, :data_width])
     where = (rows.entry_row, rows.known_ids)
     packets.task[where] = rows.known_tasks
     packets.state[where] = rows.known_states
