@@ -64,6 +64,9 @@ class NestNode(Node):
         self.viewed_step = -1
         self.ready_pub = SealedPublisher(self, NestReady, graph.NEST_READY, qos.LATCHED, self.key)
         self.clients_needed = exp.run.robots if uses_nest(exp.run.allocator) else 0
+        # The world waits for the nest to hear its steps only under CAITA or a scheduled nest
+        # outage; otherwise reading every step's sensing was most of the idle nest's CPU.
+        self.hears_steps = uses_nest(exp.run.allocator) or exp.world.faults.nest_down_at is not None
         aita = getattr(exp.allocator_params, "aita", None)
         self.potential_max = potential_ceiling(aita) if aita is not None else 3
         self._timer = self.create_timer(0.05, self._tick)
@@ -72,6 +75,11 @@ class NestNode(Node):
     def _tick(self) -> None:
         # The recorder takes the nest's view only under CAITA.
         viewed = self.view_pub.get_subscription_count() >= 1 or not self.clients_needed
+        if not self.hears_steps:
+            self._announce()
+            self._timer.cancel()
+            self.create_timer(1.0, self._announce)
+            return
         if self.step_sub is None and self.stats_pub.get_subscription_count() >= 1 and viewed:
             self.step_sub = subscribe_sealed(self, WorldSensing, graph.SENSING, self._on_step, qos.LOCKSTEP_LIVE,
                                              self.key, self.rejected)

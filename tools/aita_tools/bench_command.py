@@ -1,10 +1,12 @@
 """``aita bench``: how fast the engines step, as JSON (a benchmark, not a test).
 
-In-process cases: every allocator at 40 robots (avoidance on), DAITA and RND at 100, RND at
-1,000 and 10,000, CAITA at 10,000, and the own-status gossip of GTA, DAITA, PSI, response
-threshold and CBAA at 40, 1,000 and 10,000 robots, in arenas grown at equal density (arena scaled by
-sqrt(N / 40), resources by N / 40). Recording is off: this measures stepping; one more row
-measures DAITA at 40 robots recording its bag as a run does, beside the same unrecorded.
+In-process cases: every allocator at 40, 1,000 and 10,000 robots (avoidance on; at 1,000 and
+10,000 the allocators that gossip with ``gossip: own_status``, the variant whose step does not
+grow with the swarm, and at 40 with both gossips), DAITA and RND at 100, in arenas grown at
+equal density (arena scaled by sqrt(N / 40), resources by N / 40). Recording is off: this
+measures stepping; one more row measures DAITA at 40 robots recording its bag as a run does,
+beside the same unrecorded. Node-set cases (``--engine ros``): every allocator at 40 robots
+and DAITA at 100, all nodes live, the recorder on.
 """
 from __future__ import annotations
 
@@ -16,27 +18,56 @@ import time
 from pathlib import Path
 from typing import Any
 
-from aita_tools.config_files import load_experiment
+from aita_tools.config_files import load, load_experiment
 from aita_tools.errors import UserError
+from aita_tools.paths import config_path
 
 Case = tuple[int, str, tuple[str, ...]]  # robots, allocator, the case's own overrides
 
-# Own-status gossip: the variant of the talking allocators whose step does not grow with the
-# swarm (their whole-table gossip does, by what it is: every packet a table of N robots).
-OWN_STATUS = ("gta", "daita", "psi", "threshold", "cbaa")
+# The swarm sizes measured beyond 40 robots.
+LARGE_SWARMS = (1000, 10000)
 
-# Beyond every allocator at 40 robots: the swarm sizes measured by default.
-LARGER_CASES: list[Case] = [
-    (100, "daita", ()), (100, "rnd", ()), (1000, "rnd", ()), (10000, "rnd", ()), (10000, "caita", ()),
-    *((robots, name, (f"allocators.{name}.gossip=own_status",)) for name in OWN_STATUS for robots in (40, 1000, 10000)),
-]
+
+def gossips(allocator: str) -> bool:
+    """Whether an allocator's config section offers ``gossip`` (whole-table or own-status)."""
+    section = load(config_path("default.yaml")).get("allocators", {}).get(allocator, {})
+    return isinstance(section, dict) and "gossip" in section
 
 
 def inproc_cases() -> list[Case]:
-    """The in-process cases: every registered allocator at 40 robots, then larger swarms."""
+    """The in-process cases: every registered allocator at 40 robots (the gossiping ones with
+    own-status gossip too), DAITA and RND at 100, every allocator at 1,000 and 10,000
+    (own-status gossip where it gossips: the whole table grows with N by what it is)."""
     from aita_allocators.algorithms import available
 
-    return [(40, name, ()) for name in sorted(available())] + LARGER_CASES
+    names = sorted(available())
+
+    def own(name: str) -> tuple[str, ...]:
+        return (f"allocators.{name}.gossip=own_status",) if gossips(name) else ()
+
+    return [*((40, name, ()) for name in names), *((40, name, own(name)) for name in names if gossips(name)),
+            (100, "daita", ()), (100, "rnd", ()),
+            *((robots, name, own(name)) for robots in LARGE_SWARMS for name in names)]
+
+
+def ros_cases(args: Any) -> list[tuple[int, str]]:
+    """The node-set cases: every allocator at 40 robots and DAITA at 100, or what
+    ``--robots`` / ``--allocator`` choose."""
+    from aita_allocators.algorithms import available
+
+    if args.robots:
+        sizes = _sizes(args.robots)
+        return [(robots, args.allocator or "daita") for robots in sizes]
+    if args.allocator:
+        return [(40, args.allocator), (100, args.allocator)]
+    return [*((40, name) for name in sorted(available())), (100, "daita")]
+
+
+def _sizes(text: str) -> list[int]:
+    try:
+        return [int(v) for v in text.split(",")]
+    except ValueError:
+        raise UserError(f"--robots: expected comma-separated integers, got {text!r}") from None
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -125,19 +156,17 @@ def measure_recorded(robots: int, allocator: str, steps: int, overrides: tuple[s
 
 
 def bench_ros(args: Any) -> list[dict[str, Any]]:
-    """``aita bench --engine ros``: steps per second of the node set for 10, 40, 100 robots."""
+    """``aita bench --engine ros``: steps per second of the node set, the recorder on."""
     import tempfile
 
     from aita_sim import run_folder
     from aita_tools.launcher import run_ros
 
-    sizes = [int(v) for v in args.robots.split(",")] if args.robots else [10, 40, 100]
     rows = []
-    for robots in sizes:
-        steps = args.steps or 300
+    for robots, allocator in ros_cases(args):
+        steps = args.steps or 1000
         exp = load_experiment("default.yaml", ["run.target_processed=null", *args.set],
-                              allocator=args.allocator or "daita",
-                              robots=robots, steps=steps)
+                              allocator=allocator, robots=robots, steps=steps)
         with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp:
             out = Path(tmp) / "run"
             run_folder.prepare(out, exp)
@@ -162,10 +191,7 @@ def main(args: argparse.Namespace) -> int:
     else:
         cases = inproc_cases()
         if args.robots:
-            try:
-                wanted = {int(v) for v in args.robots.split(",")}
-            except ValueError:
-                raise UserError(f"--robots: expected comma-separated integers, got {args.robots!r}") from None
+            wanted = set(_sizes(args.robots))
             cases = [c for c in cases if c[0] in wanted] or [(n, args.allocator or "rnd", ()) for n in sorted(wanted)]
         if args.allocator:
             cases = [c for c in cases if c[1] == args.allocator] or [(c[0], args.allocator, ()) for c in cases]

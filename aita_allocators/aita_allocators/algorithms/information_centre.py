@@ -13,12 +13,13 @@ nest, over DDS or in a loop, never changes an answer.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numba as nb
 import numpy as np
 
 from aita_allocators.algorithms.caita import CaitaParams
-from aita_allocators.core.aita import AitaState, aita_step
+from aita_allocators.core.aita import AitaState, aita_step, compiled_step_args, fuses_feedback, keyed_step
 from aita_allocators.core.demand import demand_from_work, demand_of_totals, growth
 from aita_allocators.core.interface import Context
 from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_TASKS, NO_TASK, State, is_working
@@ -74,6 +75,9 @@ class InformationCentre:
         self._staged_state = np.full(n, State.RESTING, np.int8)
         self._staged_work = np.zeros((n, N_TASKS), np.uint32)
         self._staged_step = -1
+        # The whole answer is one compiled call when AITA's step is (its feedback fused): as
+        # views, round and staging from Python it cost about as much as the rest of a step.
+        self._compiled = compiled_step_args(params.aita) if fuses_feedback(params.aita) else None
 
     def _commit(self) -> None:
         _commit(self._staged, self._staged_task, self._staged_state, self._staged_work, self._staged_step, self.task,
@@ -102,18 +106,39 @@ class InformationCentre:
         ids = np.asarray(reports.robot_ids, np.int64)
         step = reports.step
         initial = self.context.demand.initial
-        demand, supply = _judged_views(ids, np.asarray(reports.task, np.int8), np.asarray(reports.state, np.int8),
-                                       np.asarray(reports.work, np.uint32), self.task, self.state, self.work,
-                                       self.last_report, step, self.context.gone_after, float(initial[0]),
-                                       float(initial[1]), float(initial[2]), growth(self.context.demand, step))
+        r_task, r_state = np.asarray(reports.task, np.int8), np.asarray(reports.state, np.int8)
+        r_potential, r_work = np.asarray(reports.potential, np.int16), np.asarray(reports.work, np.uint32)
+        active = ~np.asarray(reports.carrying, np.bool_)
+        views = (ids, r_task, r_state, r_work, self.task, self.state, self.work, self.last_report, step,
+                 self.context.gone_after, float(initial[0]), float(initial[1]), float(initial[2]),
+                 growth(self.context.demand, step))
+        staging = (self._staged, self._staged_task, self._staged_state, self._staged_work)
+        if self._compiled is not None:
+            state, task, potential, demand = _answer(views, r_potential, active, self.context.rng.seed_key,
+                                                     self._compiled, staging)
+            return Replies(robot_ids=ids, task=task, state=state, potential=potential, demand=demand)
+        demand, supply = _judged_views(*views)
         # aita_step returns new arrays and leaves these as they are.
-        current = AitaState(np.asarray(reports.state, np.int8), np.asarray(reports.task, np.int8),
-                            np.asarray(reports.potential, np.int16))
-        new = aita_step(current, demand - supply, ids, step, self.context.rng, self.params.aita,
-                        active=~np.asarray(reports.carrying, bool))
-        _stage(ids, new.task, new.state, np.asarray(reports.work, np.uint32), self._staged, self._staged_task,
-               self._staged_state, self._staged_work)
+        new = aita_step(AitaState(r_state, r_task, r_potential), demand - supply, ids, step, self.context.rng,
+                        self.params.aita, active=active)
+        _stage(ids, new.task, new.state, r_work, *staging)
         return Replies(robot_ids=ids, task=new.task, state=new.state, potential=new.potential, demand=demand)
+
+
+@nb.njit(cache=True)
+def _answer(views: tuple[Any, ...], potential: np.ndarray, active: np.ndarray, seed_key: np.uint64,
+            compiled: tuple[Any, ...], staging: tuple[np.ndarray, ...]
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:meth:`InformationCentre.handle` in one call: the judged views, AITA's keyed step on
+    their deficit (:func:`keyed_step` with ``compiled``, its parameters), the answers staged.
+    Returns the new states, tasks, potentials and the demand per reporter."""
+    ids, r_task, r_state, r_work = views[0], views[1], views[2], views[3]
+    demand, supply = _judged_views(*views)
+    feedback, lack_at_zero, gamma, top, rule, ceiling, p_join, p_reserve = compiled
+    state, task, rho = keyed_step(r_state, r_task, potential, demand - supply, ids, views[8], seed_key, feedback,
+                                  lack_at_zero, gamma, top, rule, ceiling, p_join, p_reserve, active)
+    _stage(ids, task, state, r_work, *staging)
+    return state, task, rho, demand
 
 
 @nb.njit(cache=True)

@@ -176,11 +176,9 @@ def aita_step(current: AitaState, deficit: np.ndarray, robots: np.ndarray, step:
     if feedback.kind in _FUSED_FEEDBACK:
         # Draws, feedback and round in one compiled call (a batch of one, as each ROS robot
         # node runs it, spent ~14 us in a dozen array calls around the round; now ~6).
-        state, task, rho = _step(current.state, current.task, current.potential, np.asarray(deficit, np.float64),
-                                 robots, int(step), rng.seed_key, _FUSED_FEEDBACK[feedback.kind],
-                                 feedback.lack_at_zero, float(feedback.gamma), params.potential_max,
-                                 _RULE_CODES[params.potential_rule], POTENTIAL_CEILING, params.p_join,
-                                 params.p_reserve_to_temp, active_arr)
+        state, task, rho = keyed_step(current.state, current.task, current.potential,
+                                      np.asarray(deficit, np.float64), robots, int(step), rng.seed_key,
+                                      *compiled_step_args(params), active_arr)
         return AitaState(state, task, rho)
     tasks = deficit.shape[1]
     u_feedback = rng.uniform(Stream.FEEDBACK, robots, step, tasks) if feedback.needs_random else None
@@ -195,9 +193,24 @@ def aita_step(current: AitaState, deficit: np.ndarray, robots: np.ndarray, step:
 _FUSED_FEEDBACK = {"exact": 0, "threshold": 1}
 _STREAM_FEEDBACK, _STREAM_AITA = int(Stream.FEEDBACK), int(Stream.AITA)
 
+CompiledStepArgs = tuple[int, bool, float, int, int, int, float, float]
+
+
+def compiled_step_args(params: AitaParams) -> CompiledStepArgs:
+    """What :func:`keyed_step` takes between the seed key and ``active`` for ``params``
+    (whose feedback must be one it computes: see :func:`fuses_feedback`)."""
+    feedback = params.feedback
+    return (_FUSED_FEEDBACK[feedback.kind], feedback.lack_at_zero, float(feedback.gamma), params.potential_max,
+            _RULE_CODES[params.potential_rule], POTENTIAL_CEILING, params.p_join, params.p_reserve_to_temp)
+
+
+def fuses_feedback(params: AitaParams) -> bool:
+    """Whether :func:`keyed_step` computes this feedback itself (else call :func:`aita_step`)."""
+    return params.feedback.kind in _FUSED_FEEDBACK
+
 
 @nb.njit(cache=True)
-def _step(state: np.ndarray, task: np.ndarray, rho: np.ndarray, deficit: np.ndarray, robots: np.ndarray, step: int,
+def keyed_step(state: np.ndarray, task: np.ndarray, rho: np.ndarray, deficit: np.ndarray, robots: np.ndarray, step: int,
           seed_key: np.uint64, feedback: int, lack_at_zero: bool, gamma: float, top: int, rule: int, ceiling: int,
           p_join: float, p_reserve: float, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """:func:`aita_step` for exact or threshold feedback: the same keyed draws

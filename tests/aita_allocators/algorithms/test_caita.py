@@ -121,3 +121,28 @@ def test_the_order_of_one_steps_reports_does_not_change_the_answers(make_allocat
         return out
 
     assert answers([0, 1, 2, 3, 4, 5]) == answers([5, 3, 1, 0, 2, 4])
+
+
+def test_the_compiled_answer_is_the_answer_of_its_parts(make_allocator) -> None:
+    """The centre's one compiled call (views, keyed AITA step, staging) answers as its
+    parts called one by one do, over random reports with carrying, gone robots and work."""
+    for feedback in ("exact", "threshold"):
+        alloc = make_allocator("caita", 12, demand=(6.0, 4.0, 2.0), gone_after=30)
+        alloc.params.aita.feedback.__dict__["kind"] = feedback  # frozen dataclass: a test-only switch
+        fused, parts = centre_for(alloc), centre_for(alloc)
+        assert fused._compiled is not None and fused._compiled[0] == ("exact", "threshold").index(feedback)
+        parts._compiled = None  # the Python path: _judged_views, aita_step, _stage
+        rng = np.random.default_rng(7)
+        work = np.zeros((12, 3), np.uint32)
+        for step in range(1, 200):
+            ids = np.sort(rng.choice(12, size=rng.integers(0, 6), replace=False))
+            work[ids] += rng.integers(0, 2, size=(ids.size, 3)).astype(np.uint32)
+            r = Reports(step=step, robot_ids=ids, task=rng.integers(-1, 3, ids.size).astype(np.int8),
+                        state=rng.integers(0, 5, ids.size).astype(np.int8),
+                        potential=rng.integers(0, 4, (ids.size, 3)).astype(np.int16), work=work[ids].copy(),
+                        carrying=rng.uniform(size=ids.size) < 0.3)
+            a, b = fused.handle(r), parts.handle(r)
+            for name in ("task", "state", "potential", "demand"):
+                assert np.array_equal(getattr(a, name), getattr(b, name)), (feedback, step, name)
+                assert getattr(a, name).dtype == getattr(b, name).dtype
+            assert np.array_equal(fused.view(step).supply, parts.view(step).supply)
