@@ -129,10 +129,15 @@ record:
 ros:
   # Robot processes per host in the ROS engine, the host's robots spread evenly over them (a
   # robot the fault schedule kills gets one of its own besides). Messages between processes are
-  # what a step costs, and two cores serve two robot processes best: measured here, DAITA at 100
-  # robots 34 steps/s in five processes of 20, 42 in three, 49-52 in two, 46 in one; at 40
-  # robots PSI 72-75 in two, 65 in one.
+  # what a step costs (each process adds a statuses message and a reader of the sensing and of
+  # the delivery), and two cores serve two busy robot processes best: measured here, DAITA at
+  # 100 robots 34 steps/s in five processes of 20, 42 in three, 49-52 in two, 46 in one.
   robot_processes_per_host: 2
+  # ... but each process hosts at least this many robots (a host with fewer runs them all in
+  # one). DAITA, CPU of all processes per step, one process / two: at 40 robots 9.1-9.2 / 12.6-
+  # 14.4 ms; at 70 13.9-15.6 / 14.9-15.3 (the same wall time); at 100 21.8 / 22.9, and two
+  # processes of 50 finish sooner there (2,000 steps in 25 s against 30).
+  min_robots_per_process: 50
   # Seconds the world waits for a robot's assignment before marking it unresponsive (it stands
   # still and stops counting as supply; it is readmitted as soon as it answers a step in time).
   step_timeout_s: 5.0

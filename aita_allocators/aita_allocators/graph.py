@@ -114,12 +114,12 @@ def recorded_topics(robots: int, uses_nest: bool) -> dict[str, str]:
 
 
 def robot_groups(robots: int, processes: int, alone: tuple[int, ...] = (),
-                 remote: Sequence[Sequence[int]] = ()) -> list[list[int]]:
+                 remote: Sequence[Sequence[int]] = (), at_least: int = 1) -> list[list[int]]:
     """The robots each robot process hosts: every robot in ``alone`` (those the fault
     schedule kills) in a process of its own, the others of each host spread evenly over
-    ``processes`` processes (fewer when it has fewer robots), each remote host's robots
-    (``remote``, see :mod:`aita_allocators.placement`) in processes of their own after this
-    host's."""
+    ``processes`` processes (fewer when it has fewer robots than ``at_least`` per process,
+    one at least), each remote host's robots (``remote``, see :mod:`aita_allocators.placement`)
+    in processes of their own after this host's."""
     single = sorted(set(alone))
     away = {r for host in remote for r in host}
     hosts = [[r for r in range(robots) if r not in away]] + [sorted(host) for host in remote]
@@ -127,7 +127,7 @@ def robot_groups(robots: int, processes: int, alone: tuple[int, ...] = (),
     for members in hosts:
         groups += [[r] for r in members if r in single]
         others = [r for r in members if r not in single]
-        count = min(processes, len(others))
+        count = max(min(processes, len(others) // at_least), 1) if others else 0
         bounds = [len(others) * i // count for i in range(count + 1)] if count else []
         groups += [others[a:b] for a, b in zip(bounds[:-1], bounds[1:])]
     return groups

@@ -68,6 +68,8 @@ class RosParams:
 
     # Robot processes per host, its robots spread evenly over them (each runs an EventsExecutor).
     robot_processes_per_host: int
+    # Robots a robot process hosts at least (a host with fewer runs them in one process).
+    min_robots_per_process: int
     # Seconds the world waits for a robot's assignment before marking it unresponsive.
     step_timeout_s: float
     # Seconds of silence after which the world sends a step's sensing again.
@@ -92,6 +94,7 @@ class RosParams:
 
     def validate(self, prefix: str) -> None:
         require(self.robot_processes_per_host >= 1, sub(prefix, "robot_processes_per_host"), "must be >= 1")
+        require(self.min_robots_per_process >= 1, sub(prefix, "min_robots_per_process"), "must be >= 1")
         require(self.step_timeout_s > 0, sub(prefix, "step_timeout_s"), "must be > 0")
         require(0 < self.resend_s, sub(prefix, "resend_s"), "must be > 0")
         require(self.startup_timeout_s > 0, sub(prefix, "startup_timeout_s"), "must be > 0")

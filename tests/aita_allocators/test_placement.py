@@ -26,8 +26,8 @@ def test_the_yaml_key_self_is_this_host() -> None:
     assert hosts.addresses() == ["10.0.0.1", "10.0.0.2"]
 
 
-@given(robots=st.integers(1, 40), processes=st.integers(1, 8), data=st.data())
-def test_every_robot_is_in_one_process_and_no_process_spans_two_hosts(robots: int, processes: int,
+@given(robots=st.integers(1, 40), processes=st.integers(1, 8), at_least=st.integers(1, 12), data=st.data())
+def test_every_robot_is_in_one_process_and_no_process_spans_two_hosts(robots: int, processes: int, at_least: int,
                                                                       data: st.DataObject) -> None:
     ids = list(range(robots))
     shuffled = data.draw(st.permutations(ids))
@@ -35,7 +35,7 @@ def test_every_robot_is_in_one_process_and_no_process_spans_two_hosts(robots: in
     parts = [shuffled[a:b] for a, b in zip([0, *cut], [*cut, robots])]
     remote = [p for p in parts[1:] if p]
     alone = tuple(data.draw(st.lists(st.sampled_from(ids), max_size=3, unique=True)))
-    groups = robot_groups(robots, processes, alone, remote)
+    groups = robot_groups(robots, processes, alone, remote, at_least)
     assert sorted(r for g in groups for r in g) == ids
     host_of = {r: i + 1 for i, host in enumerate(remote) for r in host}
     shared: dict[int, list[int]] = {}
@@ -45,7 +45,9 @@ def test_every_robot_is_in_one_process_and_no_process_spans_two_hosts(robots: in
         assert not (set(group) & set(alone)) or len(group) == 1
         if not set(group) & set(alone):
             shared.setdefault(hosts.pop(), []).append(len(group))
-    # Each host's other robots: over as many processes as asked (fewer if fewer robots), evenly.
+    # Each host's other robots: over as many processes as asked, evenly, fewer when the host has
+    # fewer than ``at_least`` robots per process (one at least).
     for host, sizes in shared.items():
         members = [r for r in ids if host_of.get(r, 0) == host and r not in alone]
-        assert len(sizes) == min(processes, len(members)) and max(sizes) - min(sizes) <= 1
+        assert len(sizes) == max(min(processes, len(members) // at_least), 1) and max(sizes) - min(sizes) <= 1
+        assert len(sizes) == 1 or min(sizes) >= at_least

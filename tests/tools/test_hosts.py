@@ -97,7 +97,7 @@ def test_a_node_set_across_two_hosts_equals_the_in_process_run(two_hosts: TwoHos
                                                                allocator: str, extra: list[str]) -> None:
     hosts, marker = hosts_file(two_hosts, tmp_path, "5-9")
     args = ["--robots", "10", "--steps", "400", "--allocator", allocator, "--set", "run.target_processed=null",
-            "--quiet", "--no-figures", *extra]
+            "--set", "ros.min_robots_per_process=1", "--quiet", "--no-figures", *extra]
     out = tmp_path / "ros"
     launcher = subprocess.Popen(two_hosts.run_on_a(sys.executable, "-m", "aita_tools.cli", "run", "--engine", "ros",
                                                    *args, "--hosts", str(hosts), "--out", str(out)),

@@ -497,7 +497,8 @@ def test_a_stalled_robot_is_marked_unresponsive_and_readmitted_when_it_resumes(t
     out = tmp_path / "ros"
     launcher = subprocess.Popen([sys.executable, "-m", "aita_tools.cli", "run", "--engine", "ros", "--robots", "4",
                                  "--steps", "1500", "--set", "run.target_processed=null", "--set",
-                                 "ros.robot_processes_per_host=4", "--set", "ros.memory_sample_s=0.1",
+                                 "ros.robot_processes_per_host=4", "--set", "ros.min_robots_per_process=1",
+                                 "--set", "ros.memory_sample_s=0.1",
                                  "--set", "ros.step_timeout_s=1.0", "--set",
                                  "ros.resend_s=0.2", "--set", "ros.report_timeout_s=0.5", "--quiet", "--no-figures",
                                  "--out", str(out)],
