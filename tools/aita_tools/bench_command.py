@@ -202,7 +202,8 @@ def main(args: argparse.Namespace) -> int:
         load_experiment("default.yaml", list(overrides))  # a bad override: one line, before any case
         rows = []
         for robots, allocator, own in cases:
-            steps = args.steps or (2000 if robots <= 100 else 400 if robots <= 1000 else 60)
+            # About a second a case: a shorter one measures the host's hiccups more than the step.
+            steps = args.steps or (10000 if robots <= 40 else 4000 if robots <= 100 else 400 if robots <= 1000 else 60)
             rows.append(measure_inproc(robots, allocator, steps, own + overrides))
             row = rows[-1]
             if args.json:
@@ -214,7 +215,7 @@ def main(args: argparse.Namespace) -> int:
                       flush=True)
         if (40, "daita", ()) in cases:
             # What recording costs, on the README's main job (experiment 1, DAITA, 40 robots).
-            row = measure_recorded(40, "daita", args.steps or 2000, overrides)
+            row = measure_recorded(40, "daita", args.steps or 8000, overrides)
             rows.append(row)
             print(json.dumps(row) if args.json else
                   f"{'inproc':>7} {40:>6} {'daita':>9} {row['steps_per_s']:>10.1f} steps/s recorded "
