@@ -106,14 +106,17 @@ class RadioNode(Node):
             return
         step = int(leaves["step"][0])
         problem = rows_problem(rows, self.n, step)
-        if problem is None and step <= self.delivered_up_to:
-            problem = f"step {step} already delivered"
         if problem is not None:
             self.rejected.drop(graph.STATUSES, problem)
             return
-        # A robot out of the arena answers the world, but does not broadcast.
+        # A robot out of the arena answers the world, but does not broadcast. Such rows may come
+        # after the step's delivery (a robot the fault schedule broke answers its last step while
+        # the world moves on without it): they carry nothing for the radio, so nothing is late.
         if not rows.live.all():
             rows = status_rows.take(rows, np.flatnonzero(rows.live))
+        if len(rows) and step <= self.delivered_up_to:
+            self.rejected.drop(graph.STATUSES, f"step {step} already delivered")
+            return
         if len(rows):
             self.statuses.setdefault(step, []).append(rows)
             self.heard.setdefault(step, set()).update(rows.robot_id.tolist())
