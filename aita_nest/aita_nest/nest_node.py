@@ -75,18 +75,13 @@ class NestNode(Node):
     def _tick(self) -> None:
         # The recorder takes the nest's view only under CAITA.
         viewed = self.view_pub.get_subscription_count() >= 1 or not self.clients_needed
-        if not self.hears_steps:
-            self._announce()
-            self._timer.cancel()
-            self.create_timer(1.0, self._announce)
-            return
-        if self.step_sub is None and self.stats_pub.get_subscription_count() >= 1 and viewed:
+        if self.hears_steps and self.step_sub is None and self.stats_pub.get_subscription_count() >= 1 and viewed:
             self.step_sub = subscribe_sealed(self, WorldSensing, graph.SENSING, self._on_step, qos.LOCKSTEP_LIVE,
                                              self.key, self.rejected)
         # Announced once its own reader hears the world too (a reader matched after the first
         # step went out would start at the second), and every robot's client found the service.
-        if self.step_sub is not None and self.step_sub.get_publisher_count() >= 1 \
-                and self.count_clients(graph.REPORT_SERVICE) >= self.clients_needed:
+        if not self.hears_steps or (self.step_sub is not None and self.step_sub.get_publisher_count() >= 1
+                and self.count_clients(graph.REPORT_SERVICE) >= self.clients_needed):
             self._announce()
             self._timer.cancel()
             # Announce again every second: a flood on /nest/ready must not hide this nest for good.

@@ -28,10 +28,10 @@ Case = tuple[int, str, tuple[str, ...]]  # robots, allocator, the case's own ove
 LARGE_SWARMS = (1000, 10000)
 
 
-def gossips(allocator: str) -> bool:
-    """Whether an allocator's config section offers ``gossip`` (whole-table or own-status)."""
-    section = load(config_path("default.yaml")).get("allocators", {}).get(allocator, {})
-    return isinstance(section, dict) and "gossip" in section
+def gossiping() -> set[str]:
+    """The allocators whose config section offers ``gossip`` (whole-table or own-status)."""
+    sections = load(config_path("default.yaml")).get("allocators", {})
+    return {name for name, section in sections.items() if isinstance(section, dict) and "gossip" in section}
 
 
 def inproc_cases() -> list[Case]:
@@ -40,14 +40,11 @@ def inproc_cases() -> list[Case]:
     (own-status gossip where it gossips: the whole table grows with N by what it is)."""
     from aita_allocators.algorithms import available
 
-    names = sorted(available())
-
-    def own(name: str) -> tuple[str, ...]:
-        return (f"allocators.{name}.gossip=own_status",) if gossips(name) else ()
-
-    return [*((40, name, ()) for name in names), *((40, name, own(name)) for name in names if gossips(name)),
+    names, talking = sorted(available()), gossiping()
+    own = {name: (f"allocators.{name}.gossip=own_status",) if name in talking else () for name in names}
+    return [*((40, name, ()) for name in names), *((40, name, own[name]) for name in names if name in talking),
             (100, "daita", ()), (100, "rnd", ()),
-            *((robots, name, own(name)) for robots in LARGE_SWARMS for name in names)]
+            *((robots, name, own[name]) for robots in LARGE_SWARMS for name in names)]
 
 
 def ros_cases(args: Any) -> list[tuple[int, str]]:

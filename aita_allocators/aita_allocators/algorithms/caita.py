@@ -59,7 +59,6 @@ class Caita(Allocator[CaitaState, CaitaParams]):
     Params: ClassVar[type[Any]] = CaitaParams
     broadcasts = False
     information_centre = "aita_allocators.algorithms.information_centre:InformationCentre"
-    _silent: Packets | None = None
 
     def initial_state(self, robot_ids: np.ndarray) -> CaitaState:
         """Resting, never reported."""
@@ -81,11 +80,8 @@ class Caita(Allocator[CaitaState, CaitaParams]):
         return CaitaState(AitaState(aita_state, task, potential), last_contact, last_report), decision
 
     def packets(self, state: CaitaState) -> Packets:
-        """CAITA robots do not gossip (one empty set of packets, never written to: made each
-        step it cost a twentieth of the step)."""
-        if self._silent is None:
-            self._silent = Packets.empty(self.context.roster)
-        return self._silent
+        """CAITA robots do not gossip."""
+        return self.no_packets()
 
 
 @nb.njit(cache=True)

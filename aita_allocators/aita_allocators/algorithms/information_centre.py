@@ -132,10 +132,10 @@ def _answer(views: tuple[Any, ...], potential: np.ndarray, active: np.ndarray, s
     """:meth:`InformationCentre.handle` in one call: the judged views, AITA's keyed step on
     their deficit (:func:`keyed_step` with ``compiled``, its parameters), the answers staged.
     Returns the new states, tasks, potentials and the demand per reporter."""
-    ids, r_task, r_state, r_work = views[0], views[1], views[2], views[3]
+    ids, r_task, r_state, r_work, step = views[0], views[1], views[2], views[3], views[8]
     demand, supply = _judged_views(*views)
     feedback, lack_at_zero, gamma, top, rule, ceiling, p_join, p_reserve = compiled
-    state, task, rho = keyed_step(r_state, r_task, potential, demand - supply, ids, views[8], seed_key, feedback,
+    state, task, rho = keyed_step(r_state, r_task, potential, demand - supply, ids, step, seed_key, feedback,
                                   lack_at_zero, gamma, top, rule, ceiling, p_join, p_reserve, active)
     _stage(ids, task, state, r_work, *staging)
     return state, task, rho, demand

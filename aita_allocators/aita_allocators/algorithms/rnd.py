@@ -39,7 +39,6 @@ class Rnd(Allocator[RndState, RndParams]):
     name = "rnd"
     Params = RndParams
     broadcasts = False
-    _silent: Packets | None = None
 
     def initial_state(self, robot_ids: np.ndarray) -> RndState:
         """No task yet; the first draw is at step 0."""
@@ -59,7 +58,5 @@ class Rnd(Allocator[RndState, RndParams]):
         return RndState(task, next_draw), decision_for(task)
 
     def packets(self, state: RndState) -> Packets:
-        """RND robots do not talk (one empty set of packets, never written to)."""
-        if self._silent is None:
-            self._silent = Packets.empty(self.context.roster)
-        return self._silent
+        """RND robots do not talk."""
+        return self.no_packets()

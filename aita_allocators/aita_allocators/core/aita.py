@@ -210,9 +210,10 @@ def fuses_feedback(params: AitaParams) -> bool:
 
 
 @nb.njit(cache=True)
-def keyed_step(state: np.ndarray, task: np.ndarray, rho: np.ndarray, deficit: np.ndarray, robots: np.ndarray, step: int,
-          seed_key: np.uint64, feedback: int, lack_at_zero: bool, gamma: float, top: int, rule: int, ceiling: int,
-          p_join: float, p_reserve: float, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def keyed_step(state: np.ndarray, task: np.ndarray, rho: np.ndarray, deficit: np.ndarray, robots: np.ndarray,
+               step: int, seed_key: np.uint64, feedback: int, lack_at_zero: bool, gamma: float, top: int, rule: int,
+               ceiling: int, p_join: float, p_reserve: float, active: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """:func:`aita_step` for exact or threshold feedback: the same keyed draws
     (``CounterRandom.uniform``'s), then :func:`_round`."""
     lack = deficit >= 0 if lack_at_zero else deficit > 0

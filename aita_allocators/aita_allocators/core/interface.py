@@ -214,6 +214,15 @@ class Allocator(ABC, Generic[S, P]):
         self.params: P = params
         self.context = context
         self.rng = context.rng
+        self._no_packets: Packets | None = None
+
+    def no_packets(self) -> Packets:
+        """What an allocator that does not talk broadcasts: one empty set of packets for the
+        roster, made once and never written to (made every step, it cost a twentieth of a
+        CAITA step)."""
+        if self._no_packets is None:
+            self._no_packets = Packets.empty(self.context.roster)
+        return self._no_packets
 
     @abstractmethod
     def initial_state(self, robot_ids: np.ndarray) -> S:
