@@ -17,13 +17,14 @@ from typing import Any, ClassVar, Literal
 import numba as nb
 import numpy as np
 
-from aita_allocators.core.aita import AitaParams, AitaState, aita_step
+from aita_allocators.core.aita import AitaParams, AitaState, aita_step, compiled_step_args, fuses_feedback, keyed_step
+from aita_allocators.core.demand import growth
 from aita_allocators.core.gossip import Belief, GossipAllocator
-from aita_allocators.core.gossip_table import GossipTable
-from aita_allocators.core.interface import Decision, Inbox, Observation
+from aita_allocators.core.gossip_table import GossipTable, _note_self, _refresh, _supply
+from aita_allocators.core.interface import Context, Decision, Inbox, Observation, whole_tables
 from aita_allocators.core.random import Stream, uniform_at
 from aita_allocators.core.typed_config import require, sub
-from aita_allocators.core.vocabulary import N_TASKS
+from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_TASKS
 
 
 @dataclass(frozen=True)
@@ -64,6 +65,36 @@ class Daita(GossipAllocator[DaitaState, DaitaParams]):
     name = "daita"
     # ClassVar[type[Any]]: variants (daita_plus) bring a subclass of DaitaParams.
     Params: ClassVar[type[Any]] = DaitaParams
+
+    def __init__(self, params: DaitaParams, context: Context) -> None:
+        super().__init__(params, context)
+        # The whole step in one compiled call (:func:`_whole_table_step`) where none of it is a
+        # variant's: whole-table gossip, AITA's own round, a feedback the round computes. A
+        # robot node's step of a dozen compiled and array calls cost ~15 us; one costs ~5.
+        self._fused = (type(self)._round is Daita._round and params.gossip == "table"
+                       and fuses_feedback(params.aita))
+        self._round_args = compiled_step_args(params.aita) if self._fused else None
+
+    def step(self, state: DaitaState, obs: Observation) -> tuple[DaitaState, Decision]:
+        """The template's step (:class:`GossipAllocator`), in one compiled call where it can be."""
+        if not self._fused or type(state.memory) is not GossipTable:
+            return super().step(state, obs)
+        assert self._round_args is not None
+        table, aita, demand = state.memory, state.aita, self.context.demand
+        packets = whole_tables(obs.inbox.packets, self.context.roster)
+        free = obs.active if self.params.rounds_while_carrying else ~obs.carrying & obs.active
+        new_state, new_task, new_rho, believed = _whole_table_step(
+            np.asarray(obs.inbox.packet, np.int64), packets.task, packets.state, packets.work, packets.heard,
+            table.robot_ids, int(obs.step), np.asarray(obs.work_done, np.uint32), table.task, table.state, table.work,
+            table.heard, float(demand.initial[0]), float(demand.initial[1]), float(demand.initial[2]),
+            growth(demand, obs.step), self.context.gone_after, obs.step % self.params.round_period == 0,
+            np.asarray(free, np.bool_), aita.state, aita.task, aita.potential, np.asarray(obs.robot_ids, np.int64),
+            self.rng.seed_key, *self._round_args)
+        if new_state is not aita.state:
+            state.aita = AitaState(new_state, new_task, new_rho)
+        batch = new_state.shape[0]
+        return state, Decision(task=new_task, state=new_state, potential=new_rho, go_home=np.zeros(batch, bool),
+                               report=np.zeros(batch, bool), demand_belief=believed)
 
     def initial_state(self, robot_ids: np.ndarray) -> DaitaState:
         """Resting, knowing nobody."""
@@ -129,3 +160,28 @@ def _accept(seed_key: np.uint64, stream: int, packet: np.ndarray, sender: np.nda
         else:
             kept[b] = -1
     return kept
+
+
+@nb.njit(cache=True)
+def _whole_table_step(packet: np.ndarray, p_task: np.ndarray, p_state: np.ndarray, p_work: np.ndarray,
+                      p_heard: np.ndarray, robot_ids: np.ndarray, step: int, work: np.ndarray, t_task: np.ndarray,
+                      t_state: np.ndarray, t_work: np.ndarray, t_heard: np.ndarray, initial_0: float,
+                      initial_1: float, initial_2: float, grown: float, gone_after: int, round_step: bool,
+                      free: np.ndarray, state: np.ndarray, task: np.ndarray, rho: np.ndarray, robots: np.ndarray,
+                      seed_key: np.uint64,
+                      feedback: int, lack_at_zero: bool, gamma: float, top: int, rule: int, ceiling: int,
+                      p_join: float, p_reserve: float
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:meth:`GossipAllocator.step` of DAITA with whole tables, as one call: merge the packets,
+    note oneself, believe the demand; on a round step with a free robot, the believed deficits
+    (demand minus supply) and :func:`keyed_step`; note oneself again. Returns the AITA arrays
+    (the same objects when no round ran) and the believed demand. The same kernels in the same
+    order as the template, so the results are the template's to the bit."""
+    demand = _refresh(packet, p_task, p_state, p_work, p_heard, robot_ids, step, task, state, work, t_task, t_state,
+                      t_work, t_heard, initial_0, initial_1, initial_2, grown)
+    if round_step and free.any():
+        supply = _supply(t_task, t_state, t_heard, step, gone_after, N_TASKS, FIRST_WORKING_STATE)
+        state, task, rho = keyed_step(state, task, rho, demand - supply, robots, step, seed_key, feedback,
+                                      lack_at_zero, gamma, top, rule, ceiling, p_join, p_reserve, free)
+    _note_self(robot_ids, step, task, state, work, t_task, t_state, t_work, t_heard)
+    return state, task, rho, demand

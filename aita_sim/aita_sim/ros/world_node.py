@@ -235,6 +235,11 @@ class WorldNode(Node):
             self.old_nest_pid = self.nest_pid
             self._tell(control.NestTransition(event=event.value, step=k))
             return
+        # The sensing first: the robots wait for it, while what follows is only recorded.
+        self.answers.clear()
+        self._send_sensing()
+        self.waiting_since = time.perf_counter()
+        self.resent = 0
         # /clock and the viewers' topics are for tools that may come and go (the recorder makes
         # its own): built only while someone listens.
         if self.clock_pub.get_subscription_count():
@@ -248,10 +253,6 @@ class WorldNode(Node):
                 self.poses_pub.get_subscription_count() or self.markers_pub.get_subscription_count()
                 or self.resources_pub.get_subscription_count()):
             self._publish_viewers()
-        self.answers.clear()
-        self._send_sensing()
-        self.waiting_since = time.perf_counter()
-        self.resent = 0
         if k % 100 == 0:
             self._tell(control.Progress(step=k, processed=w.processed()))
 
