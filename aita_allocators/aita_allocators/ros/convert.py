@@ -7,8 +7,7 @@ identical (the statuses' rows are :mod:`aita_allocators.ros.status_rows`).
 from __future__ import annotations
 
 import array
-from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -26,9 +25,9 @@ def sequence(code: str, values: np.ndarray, dtype: type) -> array.array:
     return out
 
 
-@dataclass(frozen=True)
-class Sensed:
-    """One robot's row of a step's :class:`WorldSensing`."""
+class Sensed(NamedTuple):
+    """One robot's row of a step's :class:`WorldSensing` (a tuple: a robot process makes one
+    per robot and step, and a frozen dataclass costs ~1 us more to make)."""
 
     step: int
     robot: int
@@ -62,15 +61,16 @@ def observation(seen: Sensed, packet: Packets | None, reply: Report.Response | N
         nest.delivered[0] = True
         nest.task[0], nest.state[0] = reply.task, reply.state
         nest.potential[0] = np.asarray(reply.potentials, np.int16)
-    return Observation(step=seen.step, robot_ids=ids, carrying=np.array([seen.carrying]),
-                       in_dump=np.array([seen.area == _DUMP]), work_done=seen.work[None, :],
-                       inbox=box, reply=nest, active=np.array([seen.live]))
+    return Observation(step=seen.step, robot_ids=ids, carrying=_FLAG[seen.carrying],
+                       in_dump=_FLAG[seen.area == _DUMP], work_done=seen.work[None, :],
+                       inbox=box, reply=nest, active=_FLAG[seen.live])
 
 
 # Read by every observation of a batch of one (allocators never write to an observation):
-# the inbox row pointing at its one packet, and no reply.
+# the inbox row pointing at its one packet, no reply, and a batch of one False or True.
 _FIRST = np.zeros(1, np.int64)
 _NO_REPLY = NestReply.nothing(1)
+_FLAG = (np.zeros(1, bool), np.ones(1, bool))
 _DUMP = int(WorldSensing.AREA_DUMP)
 
 

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import os
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -29,9 +28,10 @@ from rclpy.node import Node
 
 from aita_allocators import graph, warm_up
 from aita_allocators.algorithms import create, uses_nest
-from aita_allocators.core.interface import Context, Decision, Inbox, OwnStatus, Packets, whole_tables
+from aita_allocators.core.interface import Context, Inbox, Packets
 from aita_allocators.core.random import CounterRandom
 from aita_allocators.ros import convert, qos, status_rows
+from aita_allocators.ros.answers import Answer, AnswerPool, StepAnswers
 from aita_allocators.ros.convert import Sensed
 from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
@@ -108,29 +108,30 @@ class RobotNode(Node):
 
     def try_step(self) -> None:
         """Step as far as this robot's inputs allow."""
-        if self.busy_step is not None or self.answer is None:
+        sensing, inbox = self.sensing, self.inbox
+        if not sensing or self.busy_step is not None or self.answer is None:
             return
-        ready = [k for k in self.sensing if not (self.talks and k > 0 and k not in self.inbox)]
+        talks = self.talks
+        ready = [k for k in sensing if not talks or k == 0 or k in inbox]
         if not ready:
             return
         # In lock step only the newest step matters: older ones the world has moved past
         # (this robot was late), so they are dropped rather than answered.
-        step = max(ready)
-        for buffer in (self.sensing, self.inbox):
-            for old in [k for k in buffer if k < step]:
-                del buffer[old]
-        seen = self.sensing.pop(step)
-        packet = self.inbox.pop(step, None)
+        step = max(ready) if len(ready) > 1 else ready[0]
+        if len(sensing) > 1 or len(inbox) > 1:
+            for buffer in (sensing, inbox):
+                for old in [k for k in buffer if k < step]:
+                    del buffer[old]
+        seen = sensing.pop(step)
+        packet = inbox.pop(step, None)
         self.done_step = step
         obs = convert.observation(seen, packet, self.reply, self.nothing)
         self.reply = None
         self.state, decision = self.allocator.step(self.state, obs)
+        # The broadcast as views of the allocator's table: the group copies it when the answer
+        # goes out, before this node steps again (a node waiting for the nest's reply does not).
         packets = self.allocator.packets(self.state) if self.talks and seen.live else None
-        # The broadcast is copied: the allocator's packets are views of its table, which the
-        # next step changes, and the group may send this answer later (a report pending).
-        status = Answer(step, self.robot, seen.live, decision,
-                        packets.copy() if packets is not None else None, seen.pose,
-                        seen.carrying, seen.work)
+        status = Answer(step, self.robot, seen.live, decision, packets, seen.pose, seen.carrying, seen.work)
         if self.report_client is not None and seen.live and bool(decision.report[0]) and not seen.nest_down:
             self.busy_step = step
             request = convert.report_request(step, self.robot, decision, seen)
@@ -201,10 +202,11 @@ class RobotGroup:
         host.group = self  # the group lives as long as its host node
         self.robots = [node.robot for node in self.nodes]
         self.robot_ids = np.array(self.robots, np.int64)
-        self.pending: dict[int, dict[int, Answer]] = {}
-        # What a robot that broadcasts nothing this step sends (no gossip entries).
-        self.silent = Packets.knowing_nobody(np.zeros(1, np.int64), self.roster,
-                                             np.zeros((1, host.allocator.data_width)))
+        # Per step answered so far, its rows (row i is robots[i]).
+        self.pending: dict[int, StepAnswers] = {}
+        self.slot = {robot: i for i, robot in enumerate(self.robots)}
+        form = type(host.allocator.packets(host.state)) if host.talks else None
+        self.answers = AnswerPool(self.robot_ids, self.roster, host.allocator.data_width, form)
         self.status_pub: Any = None
         self.talks = host.talks
         self.rejected = Rejections(host.get_logger())
@@ -247,37 +249,24 @@ class RobotGroup:
             node.try_step()
 
     def _answer(self, status: Answer) -> None:
-        """Collect a node's status; send the step's statuses once every node has answered
-        (a step some node skipped, being late, goes out as it is when a newer one starts)."""
+        """Take a node's answer into its row; send the step's statuses once every node has
+        answered (a step some node skipped, being late, goes out as it is when a newer one starts)."""
         step = status.step
-        answers = self.pending.setdefault(step, {})
-        answers[status.robot] = status
+        rows = self.pending.get(step)
+        if rows is None:
+            rows = self.pending[step] = self.answers.take()
+        rows.put(self.slot[status.robot], status)
         if len(self.pending) > 1:
             for old in sorted(k for k in self.pending if k < step):
                 self._send(old)
-        if len(answers) == len(self.nodes):
+        if rows.count == len(self.nodes):
             self._send(step)
 
     def _send(self, step: int) -> None:
-        """The step's answers as one table of rows (built once for the group: per robot it
-        cost as much as the robot's allocator)."""
-        pending = self.pending.pop(step)
-        answers = [pending[r] for r in self.robots if r in pending]
-        decision = Decision(task=np.array([int(a.decision.task[0]) for a in answers], np.int8),
-                            state=np.array([int(a.decision.state[0]) for a in answers], np.int8),
-                            potential=np.zeros((len(answers), 3), np.int16),
-                            go_home=np.array([bool(a.decision.go_home[0]) for a in answers]),
-                            report=np.zeros(len(answers), bool),
-                            demand_belief=np.concatenate([a.decision.demand_belief for a in answers]))
-        packets = _NO_PACKETS
-        if self.talks:
-            sent = [self.silent if a.packets is None else whole_tables(a.packets, self.roster) for a in answers]
-            packets = Packets(**{name: np.concatenate([getattr(p, name) for p in sent])
-                                 for name in ("sender", "task", "state", "work", "heard", "data")})
-        rows = status_rows.table(np.array([a.robot for a in answers], np.int64), np.array([a.live for a in answers]),
-                                 decision, packets, np.array([a.pose for a in answers]),
-                                 np.array([a.carrying for a in answers]), np.stack([a.work for a in answers]))
-        self.status_pub.publish_bytes(self.status_writer.write(rows, step=step))
+        """The step's answers as one message of rows."""
+        rows = self.pending.pop(step)
+        self.status_pub.publish_bytes(self.status_writer.write(rows.table(), step=step))
+        self.answers.give_back(rows)
 
     def _on_sensing(self, msg: WorldSensing) -> None:
         problem = sensing_problem(msg, self.roster)
@@ -310,24 +299,6 @@ class RobotGroup:
         packets = status_rows.packets_of(rows, self.roster, self.host.allocator.data_width)
         for node, row in zip(self.nodes, np.searchsorted(used, received).tolist()):
             node.take_packet(step, packets.row(row) if packet[node.robot] >= 0 else None)
-
-
-@dataclass(frozen=True)
-class Answer:
-    """A node's answer to a step, which its group sends as the node's row of the statuses."""
-
-    step: int
-    robot: int
-    live: bool
-    decision: Decision  # a batch of one
-    packets: Packets | OwnStatus | None  # its broadcast (one row), None when it broadcasts nothing
-    pose: tuple[float, float, float]
-    carrying: bool
-    work: np.ndarray  # uint32 [3]
-
-
-# A batch of one that broadcasts nothing (allocators that do not talk, robots not live).
-_NO_PACKETS = Packets.empty(0)
 
 
 def _ids(text: str) -> list[int]:
