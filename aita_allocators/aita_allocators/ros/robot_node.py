@@ -63,13 +63,21 @@ class RobotNode(Node):
         self.reply: Report.Response | None = None
         self.busy_step: int | None = None
         self.pending_calls: list[Any] = []
-        self.report_timers: list[Any] = []
+        # The report waiting for the nest's reply, and the step's answer it holds back.
+        self.reporting: tuple[Report.Request, Answer] | None = None
         self.rejected = Rejections(self.get_logger())
         self.done_step = -1
         self.pending_steps = exp.ros.pending_steps
         self.report_timeout_s = exp.ros.report_timeout_s
         self.resend_s = exp.ros.resend_s
         self.report_client = self.create_client(Report, graph.REPORT_SERVICE) if uses_nest(exp.run.allocator) else None
+        if self.report_client is not None:
+            # One pair of timers for every report, started as it goes and stopped at its reply
+            # (made and destroyed per report, they cost ~65 us of a CAITA step).
+            self.report_timeout = self.create_timer(self.report_timeout_s, self._reply_timed_out)
+            self.resend = self.create_timer(self.resend_s, self._resend)
+            self.report_timeout.cancel()
+            self.resend.cancel()
         self.requests = Sealer(key)
         self.replies = Opener(key)
         # Set by the group once it hears everything it needs (the world starts only once
@@ -139,8 +147,9 @@ class RobotNode(Node):
             # lost. Until then the robot asks again every ros.resend_s: a request can go to a
             # server that is gone (a respawned nest's predecessor still matched), and the nest
             # answers a report it has taken with the same reply.
-            self.report_timers = [self.create_timer(self.report_timeout_s, lambda: self._reply_timed_out(status)),
-                                  self.create_timer(self.resend_s, lambda: self._call(request, status))]
+            self.reporting = (request, status)
+            self.report_timeout.reset()
+            self.resend.reset()
             self._call(request, status)
             return
         self._publish(status)
@@ -166,20 +175,25 @@ class RobotNode(Node):
         self._report_done(reply)
         self._publish(status)
 
-    def _reply_timed_out(self, status: Answer) -> None:
-        if self.busy_step != status.step:
+    def _resend(self) -> None:
+        if self.reporting is not None:
+            self._call(*self.reporting)
+
+    def _reply_timed_out(self) -> None:
+        if self.reporting is None:
             return
+        status = self.reporting[1]
         self.rejected.drop(graph.REPORT_SERVICE, "no reply within ros.report_timeout_s: the report counts as lost")
         self._report_done(None)
         self._publish(status)
 
     def _report_done(self, reply: Report.Response | None) -> None:
-        for timer in self.report_timers:
-            self.destroy_timer(timer)
+        self.report_timeout.cancel()
+        self.resend.cancel()
         for future in self.pending_calls:
             if not future.done():
                 future.cancel()
-        self.report_timers, self.pending_calls = [], []
+        self.reporting, self.pending_calls = None, []
         self.reply = reply
         self.busy_step = None
 
