@@ -23,6 +23,7 @@ from aita_allocators.ros import convert, qos
 from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.seal import Opener, Sealer, load_run_key
+from aita_allocators.ros.sensing_bytes import MalformedSensing, SensingReader
 from aita_allocators.ros.validate import Rejections, report_problem
 from aita_msgs.msg import DemandSupply, NestReady, RadioStats, WorldSensing
 from aita_msgs.srv import Report
@@ -60,6 +61,7 @@ class NestNode(Node):
         self.answered: collections.OrderedDict[tuple[int, int], Report.Response] = collections.OrderedDict()
         self.create_service(Report, graph.REPORT_SERVICE, self._on_report)
         self.step_sub: Any = None
+        self.sensing_reader = SensingReader()
         self.latest_step = 0
         self.viewed_step = -1
         self.ready_pub = SealedPublisher(self, NestReady, graph.NEST_READY, qos.LATCHED, self.key)
@@ -77,7 +79,7 @@ class NestNode(Node):
         viewed = self.view_pub.get_subscription_count() >= 1 or not self.clients_needed
         if self.hears_steps and self.step_sub is None and self.stats_pub.get_subscription_count() >= 1 and viewed:
             self.step_sub = subscribe_sealed(self, WorldSensing, graph.SENSING, self._on_step, qos.LOCKSTEP_LIVE,
-                                             self.key, self.rejected)
+                                             self.key, self.rejected, raw=True)
         # Announced once its own reader hears the world too (a reader matched after the first
         # step went out would start at the second), and every robot's client found the service.
         if not self.hears_steps or (self.step_sub is not None and self.step_sub.get_publisher_count() >= 1
@@ -90,8 +92,12 @@ class NestNode(Node):
     def _announce(self) -> None:
         self.ready_pub.publish(NestReady(step=self.viewed_step + 1, pid=os.getpid()))
 
-    def _on_step(self, msg: WorldSensing) -> None:
-        step = int(msg.step)
+    def _on_step(self, data: bytes) -> None:
+        try:
+            step = self.sensing_reader.read(data).step  # the nest only learns the step
+        except MalformedSensing as error:
+            self.rejected.drop(graph.SENSING, str(error))
+            return
         if step <= self.viewed_step:
             return  # the world sends a step again when a robot is slow to answer
         first = self.viewed_step < 0

@@ -13,6 +13,7 @@ import numpy as np
 
 from aita_allocators.algorithms.information_centre import Reports
 from aita_allocators.core.interface import Decision, Inbox, NestReply, Observation, Packets
+from aita_allocators.ros.sensing_bytes import Sensing
 from aita_msgs.msg import WorldSensing
 from aita_msgs.srv import Report
 
@@ -39,10 +40,10 @@ class Sensed(NamedTuple):
     nest_down: bool
 
 
-def sensed_rows(msg: WorldSensing, robots: list[int]) -> list[Sensed]:
+def sensed_rows(msg: Sensing, robots: list[int]) -> list[Sensed]:
     """The rows of ``robots`` (a robot process's), the message read once for all of them."""
     step, down = int(msg.step), bool(msg.nest_down)
-    live, carrying, area = list(msg.live), list(msg.carrying), np.asarray(msg.area).tolist()
+    live, carrying, area = msg.live.tolist(), msg.carrying.tolist(), msg.area.tolist()
     x, y, theta = (np.asarray(v, np.float64).tolist() for v in (msg.x, msg.y, msg.theta))
     work = np.asarray(msg.work_done, np.uint32).reshape(-1, 3)
     return [Sensed(step=step, robot=r, live=bool(live[r]), carrying=bool(carrying[r]), area=int(area[r]),

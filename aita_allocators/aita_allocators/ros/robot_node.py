@@ -36,6 +36,7 @@ from aita_allocators.ros.convert import Sensed
 from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.seal import Opener, Sealer, load_run_key
+from aita_allocators.ros.sensing_bytes import MalformedSensing, SensingReader
 from aita_allocators.ros.status_rows import MalformedRows
 from aita_allocators.ros.validate import Rejections, delivery_problem, rows_problem, sensing_problem
 from aita_allocators.run_config import RunConfig, run_config_from_mapping
@@ -229,7 +230,9 @@ class RobotGroup:
         warm_up.allocator(exp.run.allocator, exp.allocator_params, host.allocator.context)
         rows_problem(status_rows.empty(), self.roster, 0)
         status_rows.warm_up()
-        subscribe_sealed(host, WorldSensing, graph.SENSING, self._on_sensing, qos.LOCKSTEP, key, self.rejected)
+        self.sensing_reader = SensingReader()
+        subscribe_sealed(host, WorldSensing, graph.SENSING, self._on_sensing, qos.LOCKSTEP, key, self.rejected,
+                         raw=True)
         if self.talks:
             # Raw: the delivered rows are read from the bytes (rclpy's message classes cost ~6x as much).
             self.delivery_reader = status_rows.RowsReader(RadioDelivery)
@@ -282,7 +285,12 @@ class RobotGroup:
         self.status_pub.publish_bytes(self.status_writer.write(rows.table(), step=step))
         self.answers.give_back(rows)
 
-    def _on_sensing(self, msg: WorldSensing) -> None:
+    def _on_sensing(self, data: bytes) -> None:
+        try:
+            msg = self.sensing_reader.read(data)
+        except MalformedSensing as error:
+            self.rejected.drop(graph.SENSING, str(error))
+            return
         problem = sensing_problem(msg, self.roster)
         if problem is not None:
             self.rejected.drop(graph.SENSING, problem)

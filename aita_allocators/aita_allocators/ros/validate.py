@@ -46,7 +46,7 @@ def sensing_problem(msg: Any, roster: int) -> str | None:
         return "arrays of the wrong length for the roster"
     if not all(np.isfinite(np.asarray(r, np.float64)).all() for r in (msg.x, msg.y, msg.theta)):
         return "pose not finite"
-    if roster and max(msg.area) > 3:
+    if roster and int(np.max(msg.area)) > 3:
         return "area code out of range"
     return None
 

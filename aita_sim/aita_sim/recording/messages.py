@@ -6,7 +6,7 @@ from builtin_interfaces.msg import Time
 from rosgraph_msgs.msg import Clock
 
 from aita_allocators.ros.convert import sequence
-from aita_msgs.msg import DemandSupply, RadioStats, WorldSensing, WorldSnapshot, WorldStep
+from aita_msgs.msg import DemandSupply, RadioStats, WorldSnapshot, WorldStep
 from aita_sim.radio import RadioCounts
 from aita_sim.world.model import WorldState
 
@@ -66,17 +66,4 @@ def world_step(world: WorldState, live: np.ndarray, dt: float) -> WorldStep:
     msg.live = [bool(v) for v in live]
     msg.x = world.pos[:, 0].astype(np.float64)
     msg.y = world.pos[:, 1].astype(np.float64)
-    return msg
-
-
-def sensing(world: WorldState, live: np.ndarray, areas: np.ndarray, nest_down: bool, dt: float) -> WorldSensing:
-    """What every robot senses this step, one row per robot."""
-    msg = WorldSensing(step=world.step, stamp=sim_time(world.step, dt), nest_down=bool(nest_down))
-    msg.live = live.astype(bool).tolist()
-    msg.carrying = (world.carrying >= 0).tolist()
-    msg.area = sequence("B", areas, np.uint8)
-    msg.x = sequence("d", world.pos[:, 0], np.float64)
-    msg.y = sequence("d", world.pos[:, 1], np.float64)
-    msg.theta = sequence("d", world.heading, np.float64)
-    msg.work_done = sequence("I", world.work.ravel(), np.uint32)
     return msg

@@ -23,6 +23,7 @@ from aita_allocators.ros import qos, status_rows
 from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.seal import load_run_key
+from aita_allocators.ros.sensing_bytes import MalformedSensing, Sensing, SensingReader
 from aita_allocators.ros.status_rows import MalformedRows, StatusTable
 from aita_allocators.ros.validate import Rejections, rows_problem, sensing_problem
 from aita_msgs.msg import RadioDelivery, RadioReady, RadioStats, RobotStatuses, WorldSensing
@@ -45,7 +46,8 @@ class RadioNode(Node):
         # Compiled before the radio can announce itself (the lock step times every step).
         warm_up.radio(exp)
         rows_problem(status_rows.empty(), self.n, 0)
-        self.steps: dict[int, WorldSensing] = {}
+        self.steps: dict[int, Sensing] = {}
+        self.sensing_reader = SensingReader()
         # Per step: the live robots' rows heard so far, and who they are.
         self.statuses: dict[int, list[StatusTable]] = {}
         self.heard: dict[int, set[int]] = {}
@@ -72,7 +74,7 @@ class RadioNode(Node):
             heard = self.stats_pub.get_subscription_count() >= 1
             if heard and self.delivery_pub.get_subscription_count() >= self.groups:
                 self.step_sub = subscribe_sealed(self, WorldSensing, graph.SENSING, self._on_step, qos.LOCKSTEP,
-                                                 self.key, self.rejected)
+                                                 self.key, self.rejected, raw=True)
                 # The world waits for this before its first step (the counts above only pace
                 # the start: what a reader matched late missed comes from the writers' history).
                 ready_pub = SealedPublisher(self, RadioReady, graph.RADIO_READY, qos.LATCHED, self.key)
@@ -86,7 +88,12 @@ class RadioNode(Node):
             if now - since > self.exp.ros.step_timeout_s and step in self.steps:
                 self._deliver(step, timed_out=True)
 
-    def _on_step(self, msg: WorldSensing) -> None:
+    def _on_step(self, data: bytes) -> None:
+        try:
+            msg = self.sensing_reader.read(data)
+        except MalformedSensing as error:
+            self.rejected.drop(graph.SENSING, str(error))
+            return
         problem = sensing_problem(msg, self.n)
         if problem is not None:
             self.rejected.drop(graph.SENSING, problem)

@@ -45,6 +45,7 @@ from aita_allocators.ros import qos, status_rows
 from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.seal import load_run_key
+from aita_allocators.ros.sensing_bytes import SensingWriter
 from aita_allocators.ros.status_rows import MalformedRows
 from aita_allocators.ros.validate import Rejections, rows_problem
 from aita_msgs.msg import (
@@ -109,7 +110,8 @@ class WorldNode(Node):
         self.faults = exp.world.faults
         self.nest_pid: int | None = None
         self.nest_next = 0  # the step the announcing nest says it waits to hear next
-        self.last_sensing: WorldSensing | None = None
+        self.sensing_writer = SensingWriter()
+        self.last_sensing: bytes | None = None
         self.old_nest_pid: int | None = None
         # "down" | "up" | "respawned" while a nest transition runs; "nest" until the nest hears the step
         self.holding: str | None = None
@@ -188,7 +190,7 @@ class WorldNode(Node):
                 # may have matched after the last step went out (or, respawned, the match count
                 # may still hold the dead nest's reader), so ask with the last step (robots and
                 # radio have done it; the nest only learns the step).
-                self.sensing_pub.publish(self.last_sensing)
+                self.sensing_pub.publish_bytes(self.last_sensing)
                 return True
             self.holding = None
         return False
@@ -258,8 +260,10 @@ class WorldNode(Node):
 
     def _send_sensing(self) -> None:
         w, s = self.world, self.world.state
-        self.last_sensing = messages.sensing(s, w.live, w.areas(), not self.schedule.nest_reachable(s.step), self.dt)
-        self.sensing_pub.publish(self.last_sensing)
+        self.last_sensing = self.sensing_writer.write(s.step, messages.stamp_ns(s.step, self.dt),
+                                                      not self.schedule.nest_reachable(s.step), w.live, s.carrying >= 0,
+                                                      w.areas(), s.pos, s.heading, s.work)
+        self.sensing_pub.publish_bytes(self.last_sensing)
 
     def _on_statuses(self, data: bytes) -> None:
         if not self.started or self.finished:
