@@ -36,9 +36,9 @@ from aita_allocators.ros.convert import Sensed
 from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.seal import Opener, Sealer, load_run_key
-from aita_allocators.ros.sensing_bytes import MalformedSensing, SensingReader
+from aita_allocators.ros.sensing_bytes import SensingReader
 from aita_allocators.ros.status_rows import MalformedRows
-from aita_allocators.ros.validate import Rejections, delivery_problem, rows_problem, sensing_problem
+from aita_allocators.ros.validate import Rejections, delivery_problem, rows_problem
 from aita_allocators.run_config import RunConfig, run_config_from_mapping
 from aita_msgs.msg import RadioDelivery, RobotsReady, RobotStatuses, WorldSensing
 from aita_msgs.srv import Report
@@ -286,14 +286,9 @@ class RobotGroup:
         self.answers.give_back(rows)
 
     def _on_sensing(self, data: bytes) -> None:
-        try:
-            msg = self.sensing_reader.read(data)
-        except MalformedSensing as error:
-            self.rejected.drop(graph.SENSING, str(error))
-            return
-        problem = sensing_problem(msg, self.roster)
-        if problem is not None:
-            self.rejected.drop(graph.SENSING, problem)
+        msg = self.sensing_reader.checked(data, self.roster)
+        if isinstance(msg, str):
+            self.rejected.drop(graph.SENSING, msg)
             return
         for node, seen in zip(self.nodes, convert.sensed_rows(msg, self.robots)):
             node.take_sensing(seen)

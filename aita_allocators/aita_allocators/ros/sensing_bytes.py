@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aita_allocators.ros.cdr_bytes import CdrReader, CdrWriter, MalformedCdr
+from aita_allocators.ros.validate import sensing_problem
 from aita_msgs.msg import WorldSensing
 
 _SEAL = np.zeros(32, np.uint8)
@@ -51,6 +52,15 @@ class SensingReader:
         return Sensing(step=int(a["step"][0]), nest_down=bool(a["nest_down"][0]), live=a["live"],
                        carrying=a["carrying"], area=a["area"], x=a["x"], y=a["y"], theta=a["theta"],
                        work_done=a["work_done"])
+
+    def checked(self, data: bytes, roster: int) -> Sensing | str:
+        """The sensing in ``data``, or what is wrong with it (not such a message, or not the
+        sensing of a roster of ``roster``: :func:`~aita_allocators.ros.validate.sensing_problem`)."""
+        try:
+            sensing = self.read(data)
+        except MalformedSensing as error:
+            return str(error)
+        return sensing_problem(sensing, roster) or sensing
 
 
 class SensingWriter:

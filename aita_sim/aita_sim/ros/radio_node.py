@@ -23,9 +23,9 @@ from aita_allocators.ros import qos, status_rows
 from aita_allocators.ros.pinning import SealedPublisher, fix_parameters, subscribe_sealed
 from aita_allocators.ros.runtime import node_main
 from aita_allocators.ros.seal import load_run_key
-from aita_allocators.ros.sensing_bytes import MalformedSensing, Sensing, SensingReader
+from aita_allocators.ros.sensing_bytes import Sensing, SensingReader
 from aita_allocators.ros.status_rows import MalformedRows, StatusTable
-from aita_allocators.ros.validate import Rejections, rows_problem, sensing_problem
+from aita_allocators.ros.validate import Rejections, rows_problem
 from aita_msgs.msg import RadioDelivery, RadioReady, RadioStats, RobotStatuses, WorldSensing
 from aita_sim import warm_up
 from aita_sim.radio import Medium
@@ -89,14 +89,9 @@ class RadioNode(Node):
                 self._deliver(step, timed_out=True)
 
     def _on_step(self, data: bytes) -> None:
-        try:
-            msg = self.sensing_reader.read(data)
-        except MalformedSensing as error:
-            self.rejected.drop(graph.SENSING, str(error))
-            return
-        problem = sensing_problem(msg, self.n)
-        if problem is not None:
-            self.rejected.drop(graph.SENSING, problem)
+        msg = self.sensing_reader.checked(data, self.n)
+        if isinstance(msg, str):
+            self.rejected.drop(graph.SENSING, msg)
             return
         if msg.step <= self.delivered_up_to:
             # The world sends a step again (a slow robot, a nest coming back): delivered once.

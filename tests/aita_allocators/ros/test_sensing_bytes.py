@@ -52,3 +52,13 @@ def test_bytes_cut_short_are_refused_in_one_line() -> None:
                                     a["work"])
     with pytest.raises(MalformedSensing, match="cut short|do not fit"):
         SensingReader().read(written[:-20])
+
+
+def test_a_sensing_not_of_the_roster_is_named_not_read() -> None:
+    a = _arrays(1, 6)
+    written = SensingWriter().write(3, 0, False, a["live"], a["carrying"], a["area"], a["pose"], a["heading"],
+                                    a["work"])
+    reader = SensingReader()
+    assert reader.checked(written, 6).step == 3
+    assert "wrong length" in reader.checked(written, 7)
+    assert "malformed CDR" in reader.checked(written[:30], 6)
