@@ -131,10 +131,10 @@ class Daita(GossipAllocator[DaitaState, DaitaParams]):
             state.aita = self._round(state, belief.deficit(), obs, free)
         return state
 
-    def decide(self, state: DaitaState, belief: Belief) -> Decision:
+    def decide(self, state: DaitaState, belief: Belief, task: np.ndarray, aita_state: np.ndarray) -> Decision:
         """The AITA task, state and potentials; the believed demand."""
-        batch = state.aita.task.shape[0]
-        return Decision(task=state.aita.task, state=state.aita.state, potential=state.aita.potential,
+        batch = task.shape[0]
+        return Decision(task=task, state=aita_state, potential=state.aita.potential,
                         go_home=np.zeros(batch, bool), report=np.zeros(batch, bool), demand_belief=belief.demand)
 
     def _round(self, state: DaitaState, deficit: np.ndarray, obs: Observation, free: np.ndarray) -> AitaState:

@@ -85,7 +85,7 @@ class GossipAllocator(Allocator[GS, P]):
         state = self.act(state, obs, belief, free)
         task, aita_state = self.labels(state)
         table.note_self(obs.step, task, aita_state, obs.work_done)
-        return state, self.decide(state, belief)
+        return state, self.decide(state, belief, task, aita_state)
 
     def new_table(self, robot_ids: np.ndarray) -> GossipTable:
         """Knowing nobody: the whole-roster table, or (``gossip: own_status``) the one that
@@ -116,9 +116,10 @@ class GossipAllocator(Allocator[GS, P]):
     def act(self, state: GS, obs: Observation, belief: Belief, free: np.ndarray) -> GS:
         """The new state after the free robots act on their belief."""
 
-    def decide(self, state: GS, belief: Belief) -> Decision:
-        """What the robots do: their task (default: task only, AITA states derived)."""
-        return decision_for(self.labels(state)[0], belief.demand)
+    def decide(self, state: GS, belief: Belief, task: np.ndarray, aita_state: np.ndarray) -> Decision:
+        """What the robots do, given the state's :meth:`labels` (default: the task, its AITA
+        state derived)."""
+        return decision_for(task, belief.demand, aita_state)
 
     def data(self, state: GS) -> np.ndarray | None:
         """Allocator-specific columns of each broadcast (default: none)."""

@@ -15,9 +15,12 @@ def state_of(task: np.ndarray) -> np.ndarray:
     return _STATE_OF_LABEL[np.asarray(task, np.int64) + 1]
 
 
-def decision_for(task: np.ndarray, demand_belief: np.ndarray | None = None) -> Decision:
-    """The decision of an allocator that only picks tasks."""
+def decision_for(task: np.ndarray, demand_belief: np.ndarray | None = None,
+                 state: np.ndarray | None = None) -> Decision:
+    """The decision of an allocator that only picks tasks (``state``: :func:`state_of` the
+    task, when the caller has it already)."""
     batch = task.shape[0]
     belief = np.full((batch, N_TASKS), np.nan) if demand_belief is None else demand_belief
-    return Decision(task=task.astype(np.int8), state=state_of(task), potential=np.zeros((batch, N_TASKS), np.int16),
+    return Decision(task=task.astype(np.int8), state=state_of(task) if state is None else state,
+                    potential=np.zeros((batch, N_TASKS), np.int16),
                     go_home=np.zeros(batch, bool), report=np.zeros(batch, bool), demand_belief=belief)

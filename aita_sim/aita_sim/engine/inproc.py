@@ -80,7 +80,9 @@ class Simulation:
         if self.allocator.broadcasts:
             talking = np.flatnonzero(live)
             delivery = self.medium.broadcast(k, talking, s.pos, live)
-            rows = np.where(delivery.packet >= 0, talking[np.maximum(delivery.packet, 0)], -1)
+            # Rows of the packets by sender id; with everyone talking, the delivery's own rows.
+            rows = delivery.packet if talking.shape[0] == self.ids.shape[0] else \
+                np.where(delivery.packet >= 0, talking[np.maximum(delivery.packet, 0)], -1)
             self.inbox = Inbox(packet=rows, packets=packets)
             counts.add(delivery.counts)
         if recorder is not None:
