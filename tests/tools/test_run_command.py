@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 
 def aita(*args: str, timeout: float = 300) -> subprocess.CompletedProcess[str]:
@@ -88,6 +89,18 @@ def test_bench_prints_json_rows(tmp_path: Path) -> None:
     assert {"engine", "robots", "allocator", "steps_per_s", "robot_steps_per_s"} <= set(row)
     assert row["engine"] == "inproc" and row["robots"] == 40 and row["robot_steps_per_s"] > 0
     assert json.loads((tmp_path / "bench.json").read_text())["rows"][0]["robots"] == 40
+
+
+def test_bench_gives_the_median_of_its_runs_and_lists_them(tmp_path: Path) -> None:
+    result = aita("bench", "--json", "--robots", "40", "--allocator", "rnd", "--steps", "40", "--repeat", "3",
+                  "--out", str(tmp_path))
+    assert result.returncode == 0, result.stderr
+    row = json.loads(result.stdout.splitlines()[0])
+    runs = row["runs_steps_per_s"]
+    assert len(runs) == 3 and row["steps_per_s"] == sorted(runs)[1]
+    assert row["robot_steps_per_s"] == pytest.approx(40 * row["steps_per_s"], rel=1e-3)
+    bad = aita("bench", "--robots", "40", "--repeat", "0", "--out", str(tmp_path))
+    assert bad.returncode != 0 and len(bad.stderr.strip().splitlines()) == 1 and "--repeat" in bad.stderr
 
 
 def test_bench_measures_a_variant_and_names_it_and_a_bad_override_is_one_line(tmp_path: Path) -> None:

@@ -7,6 +7,10 @@ equal density (arena scaled by sqrt(N / 40), resources by N / 40). Recording is 
 measures stepping; one more row measures DAITA at 40 robots recording its bag as a run does,
 beside the same unrecorded. Node-set cases (``--engine ros``): every allocator at 40 robots
 and DAITA at 100, all nodes live, the recorder on.
+
+Each case is measured ``--repeat`` times (in-process: consecutive blocks of one run; node set:
+whole runs) and its row gives the median, with every run's speed beside it: this host's speed
+swings by up to two on a shared machine, within minutes, and one run can land in a dip.
 """
 from __future__ import annotations
 
@@ -14,6 +18,7 @@ import argparse
 import json
 import math
 import platform
+import statistics
 import time
 from pathlib import Path
 from typing import Any
@@ -73,6 +78,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--robots", help="only these swarm sizes, comma separated")
     parser.add_argument("--allocator", help="only this allocator")
     parser.add_argument("--steps", type=int, default=None, help="measured steps per case (default: by size)")
+    parser.add_argument("--repeat", type=int, default=3,
+                        help="runs per case; a row gives their median and lists each (default: 3)")
     parser.add_argument("--json", action="store_true", help="one JSON object per case on stdout")
     parser.add_argument("--out", default="runs/bench", help="folder for bench.json")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
@@ -92,21 +99,27 @@ def _with_overrides(row: dict[str, Any], overrides: tuple[str, ...]) -> dict[str
     return {**row, "set": list(overrides)} if overrides else row
 
 
-def measure_inproc(robots: int, allocator: str, steps: int, overrides: tuple[str, ...] = ()) -> dict[str, Any]:
-    """Steps per second of the in-process engine after a short warm-up."""
+def measure_inproc(robots: int, allocator: str, steps: int, overrides: tuple[str, ...] = (),
+                   repeat: int = 1) -> dict[str, Any]:
+    """Steps per second of the in-process engine after a short warm-up: the median of
+    ``repeat`` consecutive runs of ``steps`` steps (each listed in ``runs_steps_per_s``)."""
     from aita_sim.engine.inproc import Simulation
 
-    exp = load_experiment("default.yaml", scaled(robots, allocator, steps, overrides))
+    exp = load_experiment("default.yaml", scaled(robots, allocator, steps * repeat, overrides))
     sim = Simulation(exp)
     for _ in range(min(50, steps)):
         sim.step()
-    started = time.perf_counter()
-    for _ in range(steps):
-        sim.step()
-    wall = time.perf_counter() - started
+    runs = []
+    for _ in range(repeat):
+        started = time.perf_counter()
+        for _ in range(steps):
+            sim.step()
+        runs.append(steps / (time.perf_counter() - started))
+    speed = statistics.median(runs)
     return _with_overrides({"engine": "inproc", "robots": robots, "allocator": allocator, "steps": steps,
-                            "steps_per_s": round(steps / wall, 1), "robot_steps_per_s": round(steps * robots / wall, 1),
-                            "us_per_robot_step": round(1e6 * wall / (steps * robots), 2),
+                            "steps_per_s": round(speed, 1), "robot_steps_per_s": round(speed * robots, 1),
+                            "us_per_robot_step": round(1e6 / (speed * robots), 2),
+                            "runs_steps_per_s": [round(v, 1) for v in runs],
                             "avoidance": exp.world.robot.avoidance}, overrides)
 
 
@@ -164,25 +177,33 @@ def bench_ros(args: Any) -> list[dict[str, Any]]:
         steps = args.steps or 1000
         exp = load_experiment("default.yaml", ["run.target_processed=null", *args.set],
                               allocator=allocator, robots=robots, steps=steps)
-        with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp:
-            out = Path(tmp) / "run"
-            run_folder.prepare(out, exp)
-            timings: dict[str, float] = {}
-            wall = run_ros(exp, out, progress=False, timings=timings)
+        speeds, startups = [], []
+        for _ in range(args.repeat):
+            with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp:
+                out = Path(tmp) / "run"
+                run_folder.prepare(out, exp)
+                timings: dict[str, float] = {}
+                speeds.append(steps / run_ros(exp, out, progress=False, timings=timings))
+                startups.append(timings.get("startup_s", float("nan")))
+        speed = statistics.median(speeds)
         row = {"engine": "ros", "robots": robots, "allocator": exp.run.allocator, "steps": steps,
-               "steps_per_s": round(steps / wall, 1), "robot_steps_per_s": round(steps * robots / wall, 1),
-               "startup_s": round(timings.get("startup_s", float("nan")), 2)}
+               "steps_per_s": round(speed, 1), "robot_steps_per_s": round(speed * robots, 1),
+               "startup_s": round(statistics.median(startups), 2), "startup_max_s": round(max(startups), 2),
+               "runs_steps_per_s": [round(v, 1) for v in speeds]}
         row = _with_overrides(row, tuple(args.set))
         rows.append(row)
         print(json.dumps(row) if args.json else
               f"    ros {robots:>6} {row['allocator']:>9} {row['steps_per_s']:>10.1f} steps/s "
-              f"{row['robot_steps_per_s']:>12.0f} robot-steps/s, first step after {row['startup_s']:.1f} s",
+              f"{row['robot_steps_per_s']:>12.0f} robot-steps/s, first step after {row['startup_s']:.1f} s "
+              f"(at most {row['startup_max_s']:.1f})",
               flush=True)
     return rows
 
 
 def main(args: argparse.Namespace) -> int:
     """Run the cases, print JSON lines or a table, write bench.json."""
+    if args.repeat < 1:
+        raise UserError(f"--repeat: must be at least 1, got {args.repeat}")
     if args.engine == "ros":
         rows = bench_ros(args)
     else:
@@ -201,7 +222,7 @@ def main(args: argparse.Namespace) -> int:
         for robots, allocator, own in cases:
             # About a second a case: a shorter one measures the host's hiccups more than the step.
             steps = args.steps or (10000 if robots <= 40 else 4000 if robots <= 100 else 400 if robots <= 1000 else 60)
-            rows.append(measure_inproc(robots, allocator, steps, own + overrides))
+            rows.append(measure_inproc(robots, allocator, steps, own + overrides, args.repeat))
             row = rows[-1]
             if args.json:
                 print(json.dumps(row), flush=True)
