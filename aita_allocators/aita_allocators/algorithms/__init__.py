@@ -3,6 +3,7 @@ subclass with a ``name``; :func:`available` finds them all, so adding an allocat
 adding a module here and a section in the config, and touches no packaging file."""
 from __future__ import annotations
 
+import functools
 import importlib
 import pkgutil
 from collections.abc import Mapping
@@ -14,6 +15,12 @@ from aita_allocators.core.typed_config import ConfigError, build
 
 def available() -> dict[str, type[Allocator[Any, Any]]]:
     """Every allocator class of this package, by name."""
+    return dict(_registry())
+
+
+@functools.cache
+def _registry() -> dict[str, type[Allocator[Any, Any]]]:
+    """The package's allocator modules, looked up once (a process asks for every node it makes)."""
     found: dict[str, type[Allocator[Any, Any]]] = {}
     for info in pkgutil.iter_modules(__path__):
         module = importlib.import_module(f"{__name__}.{info.name}")

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 import yaml
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 
 from aita_allocators import graph, warm_up
 from aita_allocators.algorithms import create, uses_nest
@@ -48,7 +49,11 @@ class RobotNode(Node):
     """The allocator of one robot."""
 
     def __init__(self, robot: int, config_file: str, exp: RunConfig, key: bytes) -> None:
-        super().__init__(graph.node_name(robot))
+        # No parameter or type-description services: a robot's parameters are fixed for the run
+        # and read by nobody, and their seven services per node cost ~17 ms each to make and 14
+        # DDS endpoints each for every process to discover (560 at 40 robots).
+        super().__init__(graph.node_name(robot), start_parameter_services=False,
+                         parameter_overrides=[Parameter("start_type_description_service", value=False)])
         self.declare_parameter("robot_id", robot)
         self.declare_parameter("config_file", config_file)
         self.robot = int(self.get_parameter("robot_id").value)
