@@ -153,13 +153,15 @@ class RadioNode(Node):
             listening[[i for i in np.flatnonzero(live) if i not in heard]] = False
         delivery = self.medium.broadcast(step, senders, positions, listening)
         # Each delivered broadcast once; every receiver points at the one it kept.
-        kept = np.array(sorted({int(r) for r in delivery.packet if r >= 0}), np.int64)
+        chosen = np.asarray(delivery.packet, np.int64)
+        kept = np.unique(chosen[chosen >= 0])
         # index[row] = position of sender row ``row`` in the message; the extra last slot stays
         # -1, so the receivers that got nothing (row -1) map to -1.
         index = np.full(senders.shape[0] + 1, -1, np.int16)
         index[kept] = np.arange(len(kept), dtype=np.int16)
-        self.delivery_pub.publish_bytes(self.delivery_writer.write(
-            status_rows.take(rows, kept), step=step + 1, packet=index[np.asarray(delivery.packet, np.int64)]))
+        # Every broadcast kept by someone (usual at 40 robots in range): the rows as they are.
+        sent = rows if len(kept) == len(rows) else status_rows.take(rows, kept)
+        self.delivery_pub.publish_bytes(self.delivery_writer.write(sent, step=step + 1, packet=index[chosen]))
         self.stats_pub.publish(messages.radio_stats(step, delivery.counts))
 
 
