@@ -14,12 +14,14 @@ from typing import Literal
 import numba as nb
 import numpy as np
 
+from aita_allocators.core.demand import growth
 from aita_allocators.core.gossip import Belief, GossipAllocator, task_labels
-from aita_allocators.core.gossip_table import GossipTable
-from aita_allocators.core.interface import Observation
+from aita_allocators.core.gossip_table import GossipTable, _note_self, _refresh, _supply
+from aita_allocators.core.interface import Decision, Observation, whole_tables
 from aita_allocators.core.random import Stream, uniform_block
+from aita_allocators.core.simple_states import decision_for
 from aita_allocators.core.typed_config import require, sub
-from aita_allocators.core.vocabulary import N_TASKS, NO_TASK
+from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_TASKS, NO_TASK, State
 
 
 @dataclass(frozen=True)
@@ -63,6 +65,22 @@ class ResponseThreshold(GossipAllocator[ThresholdState, ThresholdParams]):
         return ThresholdState(np.full(ids.shape[0], NO_TASK, np.int8),
                               np.full((ids.shape[0], N_TASKS), self.params.theta_initial),
                               self.new_table(ids))
+
+    def step(self, state: ThresholdState, obs: Observation) -> tuple[ThresholdState, Decision]:
+        """The template's step (:class:`GossipAllocator`), in one compiled call with whole tables
+        (:func:`_whole_table_step`: a robot node's step of a dozen calls cost ~19 us)."""
+        if type(state.memory) is not GossipTable:
+            return super().step(state, obs)
+        p, table, demand = self.params, state.memory, self.context.demand
+        packets = whole_tables(obs.inbox.packets, self.context.roster)
+        task, theta, labelled, believed = _whole_table_step(
+            np.asarray(obs.inbox.packet, np.int64), packets.task, packets.state, packets.work, packets.heard,
+            table.robot_ids, int(obs.step), np.asarray(obs.work_done, np.uint32), table.task, table.state, table.work,
+            table.heard, float(demand.initial[0]), float(demand.initial[1]), float(demand.initial[2]),
+            growth(demand, obs.step), self.context.gone_after, np.asarray(self.free(obs), np.bool_), state.task,
+            state.theta, np.asarray(obs.robot_ids, np.int64), self.rng.seed_key, p.p_quit, p.thresholds == "reinforced",
+            p.learn, p.forget, p.theta_min, p.theta_max)
+        return ThresholdState(task, theta, table), decision_for(task, believed, labelled)
 
     def labels(self, state: ThresholdState) -> tuple[np.ndarray, np.ndarray]:
         """The task held; working robots are CORE_WORKERs."""
@@ -120,3 +138,37 @@ def _act(task: np.ndarray, theta: np.ndarray, deficit: np.ndarray, free: np.ndar
                 value = theta[b, k] - learn if new_task[b] == k else theta[b, k] + forget
                 new_theta[b, k] = min(max(value, theta_min), theta_max)
     return new_task, new_theta
+
+
+_RESTING, _CORE = int(State.RESTING), int(State.CORE_WORKER)
+
+
+@nb.njit(cache=True)
+def _labelled(task: np.ndarray) -> np.ndarray:
+    """:func:`~aita_allocators.core.simple_states.state_of`: CORE_WORKER where a task is set."""
+    out = np.empty(task.shape[0], np.int8)
+    for b in range(task.shape[0]):
+        out[b] = _CORE if task[b] >= 0 else _RESTING
+    return out
+
+
+@nb.njit(cache=True)
+def _whole_table_step(packet: np.ndarray, p_task: np.ndarray, p_state: np.ndarray, p_work: np.ndarray,
+                      p_heard: np.ndarray, table_ids: np.ndarray, step: int, work: np.ndarray, t_task: np.ndarray,
+                      t_state: np.ndarray, t_work: np.ndarray, t_heard: np.ndarray, initial_0: float,
+                      initial_1: float, initial_2: float, grown: float, gone_after: int, free: np.ndarray,
+                      task: np.ndarray, theta: np.ndarray, robots: np.ndarray, seed_key: np.uint64, p_quit: float,
+                      reinforced: bool, learn: float, forget: float, theta_min: float, theta_max: float
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:meth:`GossipAllocator.step` of response threshold with whole tables, as one call: merge
+    the packets, note oneself with the task held, believe the demand, act on the believed
+    deficits (demand minus supply), note oneself with the new task. Returns the new tasks,
+    thresholds, their AITA labels and the believed demand; the template's kernels in its order."""
+    demand = _refresh(packet, p_task, p_state, p_work, p_heard, table_ids, step, task, _labelled(task), work,
+                      t_task, t_state, t_work, t_heard, initial_0, initial_1, initial_2, grown)
+    supply = _supply(t_task, t_state, t_heard, step, gone_after, N_TASKS, FIRST_WORKING_STATE)
+    new_task, new_theta = _drawn_act(seed_key, robots, step, task, theta, demand - supply, free, p_quit, reinforced,
+                                     learn, forget, theta_min, theta_max)
+    labelled = _labelled(new_task)
+    _note_self(table_ids, step, new_task, labelled, work, t_task, t_state, t_work, t_heard)
+    return new_task, new_theta, labelled, demand

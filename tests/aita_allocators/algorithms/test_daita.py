@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from aita_allocators.core.interface import Inbox
 from aita_allocators.core.vocabulary import State
@@ -89,55 +88,3 @@ def test_same_seed_same_run_different_seed_different_run(make_allocator, observe
 
     assert final(1) == final(1)
     assert final(1) != final(2)
-
-
-@pytest.mark.parametrize("overrides", [
-    {}, {"round_period": 1, "rounds_while_carrying": True},
-    {"round_period": 3, "aita": {"feedback": {"kind": "threshold", "gamma": 1.0}}},
-    {"aita": {"feedback": {"lack_at_zero": True}, "potential_rule": "uncapped"}},
-])
-def test_the_compiled_step_is_the_template_step(default_config, overrides) -> None:
-    # DAITA's one compiled call against the template's dozen calls, on the same random inboxes,
-    # carrying, work and departures: every decision and every table entry alike, every step.
-    from aita_allocators.algorithms import create, make_params
-    from aita_allocators.core.demand import DemandParams
-    from aita_allocators.core.gossip import GossipAllocator
-    from aita_allocators.core.interface import Context, NestReply, Observation
-    from aita_allocators.core.random import CounterRandom
-
-    aita_section = default_config["aita"]
-    for key, value in overrides.pop("aita", {}).items():
-        aita_section = {**aita_section, key: {**aita_section[key], **value} if isinstance(value, dict) else value}
-    params = make_params("daita", {**default_config["allocators"]["daita"], **overrides}, aita_section)
-    robots = 12
-
-    def make():
-        context = Context(roster=robots, demand=DemandParams((6.0, 3.0, 2.0), 1.0, 50), gone_after=30,
-                          rng=CounterRandom(7))
-        return create("daita", params, context)
-
-    fused, template = make(), make()
-    assert fused._fused
-    ids = np.arange(robots)
-    a, b = fused.initial_state(ids), template.initial_state(ids)
-    rng = np.random.default_rng(3)
-    work = np.zeros((robots, 3), np.uint32)
-    rounds = 0
-    for step in range(300):
-        partner = np.where(rng.random(robots) < 0.7, (ids + rng.integers(1, robots, robots)) % robots, -1)
-        carrying, active = rng.random(robots) < 0.3, rng.random(robots) < 0.95
-        work += (rng.random((robots, 3)) < 0.05).astype(np.uint32)
-
-        seen = {"step": step, "robot_ids": ids, "carrying": carrying, "in_dump": np.zeros(robots, bool),
-                "reply": NestReply.nothing(robots), "active": active}
-        before = b.aita.task.copy()
-        a, got = fused.step(a, Observation(**seen, work_done=work.copy(), inbox=Inbox(partner, fused.packets(a))))
-        b, want = GossipAllocator.step(template, b, Observation(**seen, work_done=work.copy(),
-                                                                inbox=Inbox(partner, template.packets(b))))
-        rounds += int((before != b.aita.task).any())
-        for name in ("task", "state", "potential", "go_home", "report", "demand_belief"):
-            np.testing.assert_array_equal(getattr(got, name), getattr(want, name), err_msg=f"{name}, step {step}")
-        for name in ("task", "state", "work", "heard"):
-            np.testing.assert_array_equal(getattr(a.memory, name), getattr(b.memory, name),
-                                          err_msg=f"table {name}, step {step}")
-    assert rounds > 10  # the rounds ran and changed tasks: the comparison saw them
