@@ -70,7 +70,7 @@ class Daita(GossipAllocator[DaitaState, DaitaParams]):
         super().__init__(params, context)
         # The whole step in one compiled call (:func:`_whole_table_step`) where none of it is a
         # variant's: whole-table gossip, AITA's own round, a feedback the round computes. A
-        # robot node's step of a dozen compiled and array calls cost ~15 us; one costs ~5.
+        # robot node's step of a dozen compiled and array calls cost ~15 us; one costs ~7.
         self._fused = (type(self)._round is Daita._round and params.gossip == "table"
                        and fuses_feedback(params.aita))
         self._round_args = compiled_step_args(params.aita) if self._fused else None
@@ -82,13 +82,13 @@ class Daita(GossipAllocator[DaitaState, DaitaParams]):
         assert self._round_args is not None
         table, aita, demand = state.memory, state.aita, self.context.demand
         packets = whole_tables(obs.inbox.packets, self.context.roster)
-        free = obs.active if self.params.rounds_while_carrying else ~obs.carrying & obs.active
         new_state, new_task, new_rho, believed = _whole_table_step(
             np.asarray(obs.inbox.packet, np.int64), packets.task, packets.state, packets.work, packets.heard,
             table.robot_ids, int(obs.step), np.asarray(obs.work_done, np.uint32), table.task, table.state, table.work,
             table.heard, float(demand.initial[0]), float(demand.initial[1]), float(demand.initial[2]),
             growth(demand, obs.step), self.context.gone_after, obs.step % self.params.round_period == 0,
-            np.asarray(free, np.bool_), aita.state, aita.task, aita.potential, np.asarray(obs.robot_ids, np.int64),
+            np.asarray(self.free(obs), np.bool_), aita.state, aita.task, aita.potential,
+            np.asarray(obs.robot_ids, np.int64),
             self.rng.seed_key, *self._round_args)
         if new_state is not aita.state:
             state.aita = AitaState(new_state, new_task, new_rho)

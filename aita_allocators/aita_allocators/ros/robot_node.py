@@ -50,8 +50,8 @@ class RobotNode(Node):
 
     def __init__(self, robot: int, config_file: str, exp: RunConfig, key: bytes) -> None:
         # No parameter or type-description services: a robot's parameters are fixed for the run
-        # and read by nobody, and their seven services per node cost ~17 ms each to make and 14
-        # DDS endpoints each for every process to discover (560 at 40 robots).
+        # and read by nobody, and the seven services cost ~17 ms a node to make and 14 DDS
+        # endpoints a node for every process to discover (560 at 40 robots).
         super().__init__(graph.node_name(robot), start_parameter_services=False,
                          parameter_overrides=[Parameter("start_type_description_service", value=False)])
         self.declare_parameter("robot_id", robot)
