@@ -18,10 +18,9 @@ import numba as nb
 import numpy as np
 
 from aita_allocators.core.aita import AitaParams, AitaState, aita_step, compiled_step_args, fuses_feedback, keyed_step
-from aita_allocators.core.demand import growth
 from aita_allocators.core.gossip import Belief, GossipAllocator
 from aita_allocators.core.gossip_table import GossipTable, _note_self, _refresh, _supply
-from aita_allocators.core.interface import Context, Decision, Inbox, Observation, whole_tables
+from aita_allocators.core.interface import Context, Decision, Inbox, Observation
 from aita_allocators.core.random import Stream, uniform_at
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_TASKS
@@ -80,13 +79,10 @@ class Daita(GossipAllocator[DaitaState, DaitaParams]):
         if not self._fused or type(state.memory) is not GossipTable:
             return super().step(state, obs)
         assert self._round_args is not None
-        table, aita, demand = state.memory, state.aita, self.context.demand
-        packets = whole_tables(obs.inbox.packets, self.context.roster)
+        table, aita = state.memory, state.aita
         new_state, new_task, new_rho, believed = _whole_table_step(
-            np.asarray(obs.inbox.packet, np.int64), packets.task, packets.state, packets.work, packets.heard,
-            table.robot_ids, int(obs.step), np.asarray(obs.work_done, np.uint32), table.task, table.state, table.work,
-            table.heard, float(demand.initial[0]), float(demand.initial[1]), float(demand.initial[2]),
-            growth(demand, obs.step), self.context.gone_after, obs.step % self.params.round_period == 0,
+            *table.kernel_inputs(obs.inbox, obs.step, obs.work_done, self.context.demand),
+            self.context.gone_after, obs.step % self.params.round_period == 0,
             np.asarray(self.free(obs), np.bool_), aita.state, aita.task, aita.potential,
             np.asarray(obs.robot_ids, np.int64),
             self.rng.seed_key, *self._round_args)

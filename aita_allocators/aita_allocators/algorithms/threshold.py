@@ -14,10 +14,9 @@ from typing import Literal
 import numba as nb
 import numpy as np
 
-from aita_allocators.core.demand import growth
 from aita_allocators.core.gossip import Belief, GossipAllocator, task_labels
 from aita_allocators.core.gossip_table import GossipTable, _note_self, _refresh, _supply
-from aita_allocators.core.interface import Decision, Observation, whole_tables
+from aita_allocators.core.interface import Decision, Observation
 from aita_allocators.core.random import Stream, uniform_block
 from aita_allocators.core.simple_states import decision_for
 from aita_allocators.core.typed_config import require, sub
@@ -71,13 +70,10 @@ class ResponseThreshold(GossipAllocator[ThresholdState, ThresholdParams]):
         (:func:`_whole_table_step`: a robot node's step of a dozen calls cost ~19 us)."""
         if type(state.memory) is not GossipTable:
             return super().step(state, obs)
-        p, table, demand = self.params, state.memory, self.context.demand
-        packets = whole_tables(obs.inbox.packets, self.context.roster)
+        p, table = self.params, state.memory
         task, theta, labelled, believed = _whole_table_step(
-            np.asarray(obs.inbox.packet, np.int64), packets.task, packets.state, packets.work, packets.heard,
-            table.robot_ids, int(obs.step), np.asarray(obs.work_done, np.uint32), table.task, table.state, table.work,
-            table.heard, float(demand.initial[0]), float(demand.initial[1]), float(demand.initial[2]),
-            growth(demand, obs.step), self.context.gone_after, np.asarray(self.free(obs), np.bool_), state.task,
+            *table.kernel_inputs(obs.inbox, obs.step, obs.work_done, self.context.demand),
+            self.context.gone_after, np.asarray(self.free(obs), np.bool_), state.task,
             state.theta, np.asarray(obs.robot_ids, np.int64), self.rng.seed_key, p.p_quit, p.thresholds == "reinforced",
             p.learn, p.forget, p.theta_min, p.theta_max)
         return ThresholdState(task, theta, table), decision_for(task, believed, labelled)

@@ -8,6 +8,7 @@ the same news twice, or out of order, never counts work twice.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
@@ -15,6 +16,27 @@ import numpy as np
 from aita_allocators.core.demand import DemandParams, demand_of_totals, growth
 from aita_allocators.core.interface import Inbox, OwnStatus, Packets, whole_tables
 from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_TASKS, NO_TASK, State
+
+
+class KernelInputs(NamedTuple):
+    """The first arguments of a compiled whole-table step, splatted into the call."""
+
+    packet: np.ndarray  # int [B]: each hosted robot's delivered packet, -1 = none
+    p_task: np.ndarray
+    p_state: np.ndarray
+    p_work: np.ndarray
+    p_heard: np.ndarray
+    robot_ids: np.ndarray
+    step: int
+    work: np.ndarray  # uint32 [B, 3]: the hosted robots' own work
+    t_task: np.ndarray
+    t_state: np.ndarray
+    t_work: np.ndarray
+    t_heard: np.ndarray
+    initial_0: float
+    initial_1: float
+    initial_2: float
+    grown: float
 
 
 @dataclass
@@ -65,6 +87,16 @@ class GossipTable:
                         np.asarray(work, np.uint32), self.task, self.state, self.work, self.heard,
                         float(params.initial[0]), float(params.initial[1]), float(params.initial[2]),
                         growth(params, step))
+
+    def kernel_inputs(self, inbox: Inbox, step: int, work: np.ndarray, params: DemandParams) -> KernelInputs:
+        """The first arguments of a compiled whole-table step (DAITA's, threshold's): the
+        delivered packets as whole tables, the table's own ids and arrays, the step, the hosted
+        robots' work and the demand's initial values and growth, in that order."""
+        packets = whole_tables(inbox.packets, self.task.shape[1])
+        return KernelInputs(np.asarray(inbox.packet, np.int64), packets.task, packets.state, packets.work,
+                            packets.heard, self.robot_ids, int(step), np.asarray(work, np.uint32), self.task,
+                            self.state, self.work, self.heard, float(params.initial[0]),
+                            float(params.initial[1]), float(params.initial[2]), growth(params, step))
 
     def counted(self, step: int, gone_after: int) -> np.ndarray:
         """[B, N]: robots that still count as supply (heard of within ``gone_after`` steps)."""
