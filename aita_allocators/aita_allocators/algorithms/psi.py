@@ -24,9 +24,10 @@ import numba as nb
 import numpy as np
 
 from aita_allocators.core.gossip import Belief, GossipAllocator, task_labels
-from aita_allocators.core.gossip_table import GossipTable
-from aita_allocators.core.interface import Observation, OwnStatus
+from aita_allocators.core.gossip_table import GossipTable, _note_self, _refresh
+from aita_allocators.core.interface import Decision, Observation, OwnStatus, whole_tables
 from aita_allocators.core.random import Stream, uniform_block
+from aita_allocators.core.simple_states import compiled_state_of, decision_for
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import N_TASKS
 
@@ -151,6 +152,22 @@ class Psi(GossipAllocator[PsiState, PsiParams]):
         x = c.x_min + (c.x_max - c.x_min) * self.rng.uniform(Stream.PSI_INIT, ids, 0)[:, 0]
         return PsiState(x, np.full(batch, c.x_min), np.full(batch, c.x_max),
                         self.new_table(ids))
+
+    def step(self, state: PsiState, obs: Observation) -> tuple[PsiState, Decision]:
+        """The template's step (:class:`GossipAllocator`), in one compiled call with whole tables
+        (:func:`_whole_table_step`: the template's dozen calls cost a robot node's batch of one
+        more than the work)."""
+        if type(state.memory) is not GossipTable:
+            return super().step(state, obs)
+        c, table = self._c, state.memory
+        packets = whole_tables(obs.inbox.packets, self.context.roster)
+        x, x_low, x_high, task, labelled, believed = _whole_table_step(
+            *table.kernel_inputs(obs.inbox, obs.step, obs.work_done, self.context.demand),
+            np.asarray(packets.data, np.float64), np.asarray(packets.sender, np.int64),
+            np.asarray(self.free(obs), np.bool_), state.x, state.x_low, state.x_high,
+            np.asarray(obs.robot_ids, np.int64), self.rng.seed_key, self.params.demand_levels, c.x_min, c.x_max,
+            c.delta, c.phi)
+        return PsiState(x, x_low, x_high, table, task=task), decision_for(task, believed, labelled)
 
     def free(self, obs: Observation) -> np.ndarray:
         """Carriers move their age too with ``moves_while_carrying``."""
@@ -295,3 +312,40 @@ def _drawn_act(seed_key: np.uint64, robots: np.ndarray, step: int, x: np.ndarray
     u_move = uniform_block(seed_key, _STREAM_MOVE, robots, step, 1, 0)[:, 0]
     return _act(x, x_low, x_high, free, has_packet, x_heard, task_heard, demand, u_move, levels, x_min, x_max, delta,
                 phi)
+
+
+@nb.njit(cache=True)
+def _whole_table_step(packet: np.ndarray, p_task: np.ndarray, p_state: np.ndarray, p_work: np.ndarray,
+                      p_heard: np.ndarray, table_ids: np.ndarray, step: int, work: np.ndarray, t_task: np.ndarray,
+                      t_state: np.ndarray, t_work: np.ndarray, t_heard: np.ndarray, initial_0: float,
+                      initial_1: float, initial_2: float, grown: float, p_data: np.ndarray, p_sender: np.ndarray,
+                      free: np.ndarray, x: np.ndarray, x_low: np.ndarray, x_high: np.ndarray, robots: np.ndarray,
+                      seed_key: np.uint64, levels: int, x_min: float, x_max: float, delta: float, phi: float
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:meth:`GossipAllocator.step` of PSI with whole tables, as one call: hear the neighbours'
+    ages and tasks (before the merge: the packets may be views of the table), merge, note
+    oneself with the age's task, believe the demand, :func:`_drawn_act`, note oneself with the
+    new age's task. Returns the ages, bounds, tasks, their AITA labels and the believed demand;
+    the template's kernels in its order."""
+    heard = 0
+    for b in range(packet.shape[0]):
+        if packet[b] >= 0:
+            heard += 1
+    x_heard = np.empty(heard)
+    task_heard = np.empty(heard, np.int64)
+    k = 0
+    for b in range(packet.shape[0]):
+        src = packet[b]
+        if src >= 0:
+            x_heard[k] = p_data[src, 0]
+            task_heard[k] = p_task[src, p_sender[src]]
+            k += 1
+    task = _tasks_of(x, x_min, x_max)
+    demand = _refresh(packet, p_task, p_state, p_work, p_heard, table_ids, step, task, compiled_state_of(task), work,
+                      t_task, t_state, t_work, t_heard, initial_0, initial_1, initial_2, grown)
+    x, x_low, x_high = _drawn_act(seed_key, robots, step, x, x_low, x_high, free, packet >= 0, x_heard, task_heard,
+                                  demand, levels, x_min, x_max, delta, phi)
+    new_task = _tasks_of(x, x_min, x_max)
+    labelled = compiled_state_of(new_task)
+    _note_self(table_ids, step, new_task, labelled, work, t_task, t_state, t_work, t_heard)
+    return x, x_low, x_high, new_task, labelled, demand

@@ -18,9 +18,9 @@ from aita_allocators.core.gossip import Belief, GossipAllocator, task_labels
 from aita_allocators.core.gossip_table import GossipTable, _note_self, _refresh, _supply
 from aita_allocators.core.interface import Decision, Observation
 from aita_allocators.core.random import Stream, uniform_block
-from aita_allocators.core.simple_states import decision_for
+from aita_allocators.core.simple_states import compiled_state_of, decision_for
 from aita_allocators.core.typed_config import require, sub
-from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_TASKS, NO_TASK, State
+from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_TASKS, NO_TASK
 
 
 @dataclass(frozen=True)
@@ -136,18 +136,6 @@ def _act(task: np.ndarray, theta: np.ndarray, deficit: np.ndarray, free: np.ndar
     return new_task, new_theta
 
 
-_RESTING, _CORE = int(State.RESTING), int(State.CORE_WORKER)
-
-
-@nb.njit(cache=True)
-def _labelled(task: np.ndarray) -> np.ndarray:
-    """:func:`~aita_allocators.core.simple_states.state_of`: CORE_WORKER where a task is set."""
-    out = np.empty(task.shape[0], np.int8)
-    for b in range(task.shape[0]):
-        out[b] = _CORE if task[b] >= 0 else _RESTING
-    return out
-
-
 @nb.njit(cache=True)
 def _whole_table_step(packet: np.ndarray, p_task: np.ndarray, p_state: np.ndarray, p_work: np.ndarray,
                       p_heard: np.ndarray, table_ids: np.ndarray, step: int, work: np.ndarray, t_task: np.ndarray,
@@ -160,11 +148,11 @@ def _whole_table_step(packet: np.ndarray, p_task: np.ndarray, p_state: np.ndarra
     the packets, note oneself with the task held, believe the demand, act on the believed
     deficits (demand minus supply), note oneself with the new task. Returns the new tasks,
     thresholds, their AITA labels and the believed demand; the template's kernels in its order."""
-    demand = _refresh(packet, p_task, p_state, p_work, p_heard, table_ids, step, task, _labelled(task), work,
+    demand = _refresh(packet, p_task, p_state, p_work, p_heard, table_ids, step, task, compiled_state_of(task), work,
                       t_task, t_state, t_work, t_heard, initial_0, initial_1, initial_2, grown)
     supply = _supply(t_task, t_state, t_heard, step, gone_after, N_TASKS, FIRST_WORKING_STATE)
     new_task, new_theta = _drawn_act(seed_key, robots, step, task, theta, demand - supply, free, p_quit, reinforced,
                                      learn, forget, theta_min, theta_max)
-    labelled = _labelled(new_task)
+    labelled = compiled_state_of(new_task)
     _note_self(table_ids, step, new_task, labelled, work, t_task, t_state, t_work, t_heard)
     return new_task, new_theta, labelled, demand

@@ -1,6 +1,7 @@
 """Helpers for allocators without AITA states: working robots report CORE_WORKER, idle RESTING."""
 from __future__ import annotations
 
+import numba as nb
 import numpy as np
 
 from aita_allocators.core.interface import Decision
@@ -13,6 +14,18 @@ _STATE_OF_LABEL = np.array([State.RESTING] + [State.CORE_WORKER] * N_TASKS, np.i
 def state_of(task: np.ndarray) -> np.ndarray:
     """CORE_WORKER where a task is set, RESTING where none."""
     return _STATE_OF_LABEL[np.asarray(task, np.int64) + 1]
+
+
+_RESTING, _CORE = int(State.RESTING), int(State.CORE_WORKER)
+
+
+@nb.njit(cache=True)
+def compiled_state_of(task: np.ndarray) -> np.ndarray:
+    """:func:`state_of` inside a compiled step (the whole-table steps of threshold, PSI, GTA)."""
+    out = np.empty(task.shape[0], np.int8)
+    for b in range(task.shape[0]):
+        out[b] = _CORE if task[b] >= 0 else _RESTING
+    return out
 
 
 def decision_for(task: np.ndarray, demand_belief: np.ndarray | None = None,

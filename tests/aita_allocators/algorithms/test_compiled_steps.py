@@ -1,5 +1,5 @@
-"""Allocators whose whole step is one compiled call (DAITA, response threshold, with whole
-tables) against the gossip template's dozen calls: on the same random inboxes, carrying, work
+"""Allocators whose whole step is one compiled call (DAITA, response threshold, PSI, GTA's
+herd, with whole tables) against the gossip template's dozen calls: on the same random inboxes, carrying, work
 and departures, every decision and every table entry alike, every step."""
 from __future__ import annotations
 
@@ -19,6 +19,10 @@ CASES = [
     ("daita", {}, {"feedback": {"lack_at_zero": True}, "potential_rule": "uncapped"}),
     ("threshold", {}, {}),
     ("threshold", {"thresholds": "reinforced", "p_quit": 0.05}, {}),
+    ("psi", {}, {}),
+    ("psi", {"start": "forager", "moves_while_carrying": True}, {}),
+    ("gta", {}, {}),
+    ("gta", {"never_idle": True}, {}),
 ]
 
 
@@ -54,6 +58,7 @@ def test_the_compiled_step_is_the_template_step(default_config, name, section, a
         changes += int((before != want.task).any())
         for field in ("task", "state", "potential", "go_home", "report", "demand_belief"):
             np.testing.assert_array_equal(getattr(got, field), getattr(want, field), err_msg=f"{field}, step {step}")
+        np.testing.assert_array_equal(compiled.packets(a).data, template.packets(b).data, err_msg=f"data, {step}")
         for field in ("task", "state", "work", "heard"):
             np.testing.assert_array_equal(getattr(a.memory, field), getattr(b.memory, field),
                                           err_msg=f"table {field}, step {step}")
