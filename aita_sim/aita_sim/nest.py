@@ -14,7 +14,6 @@ from typing import Protocol
 import numpy as np
 
 from aita_allocators.algorithms.information_centre import Replies, Reports
-from aita_allocators.core.random import Stream
 from aita_allocators.core.vocabulary import N_TASKS
 from aita_sim.radio import Medium, RadioCounts
 
@@ -43,10 +42,7 @@ def exchange(information_centre: ReportHandler, medium: Medium, reports: Reports
     """Carry ``reports`` (one step's) to the nest's information centre and its replies back."""
     ids = np.asarray(reports.robot_ids, np.int64)
     rows = ids.shape[0]
-    # Both legs' draws at once: they are keyed by robot, so drawing a reply's loss for a
-    # report that never arrived changes nothing (it is masked out below).
-    reached = medium.leg(reports.step, ids, Stream.REPORT_LOSS)
-    answered = reached & medium.leg(reports.step, ids, Stream.REPLY_LOSS)
+    reached, answered = medium.round_trip(reports.step, ids)
     hits = int(np.count_nonzero(reached))
     if hits == rows and rows:  # the common case: the batch and the replies pass as they are
         replies = information_centre.handle(reports)

@@ -21,7 +21,7 @@ from aita_allocators.core.random import (
     other_key,
     robot_key,
     stream_key,
-    uniform_block,
+    uniform_at,
     uniform_of,
 )
 from aita_allocators.core.typed_config import require, sub
@@ -94,13 +94,27 @@ class Medium:
         return Delivery(out, RadioCounts(sent=sent, lost=lost, out_of_range=out_of_range,
                                          dropped_capacity=arrived - delivered, delivered=delivered))
 
-    def leg(self, step: int, robots: np.ndarray, stream: Stream) -> np.ndarray:
-        """Which of the given robots' single transmissions (a report, or a reply to them)
-        get through the noise."""
-        # The generator's compiled block directly: CounterRandom.uniform's checks cost more
-        # than the draws of a step's few reports.
-        draws = uniform_block(self.rng.seed_key, int(stream), np.asarray(robots, np.int64), int(step), 1, 0)
-        return draws[:, 0] >= self.params.p_noise
+    def round_trip(self, step: int, robots: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """CAITA's two legs for the given robots' reports: which reached the nest, and which
+        of those were answered by a reply that got back (both legs' draws in one compiled
+        call: a ``REPORT_LOSS`` draw, then a ``REPLY_LOSS`` one, each keyed by robot and step)."""
+        return _round_trip(self.rng.seed_key, int(step), np.asarray(robots, np.int64), self.params.p_noise)
+
+
+_REPORT_LOSS, _REPLY_LOSS = int(Stream.REPORT_LOSS), int(Stream.REPLY_LOSS)
+
+
+@nb.njit(cache=True)
+def _round_trip(seed_key: np.uint64, step: int, robots: np.ndarray, p_noise: float) -> tuple[np.ndarray, np.ndarray]:
+    """:meth:`Medium.round_trip`: the reply's draw is made only where the report arrived (it
+    is keyed by robot, so not drawing it elsewhere changes nothing)."""
+    reached = np.empty(robots.shape[0], np.bool_)
+    answered = np.zeros(robots.shape[0], np.bool_)
+    for b in range(robots.shape[0]):
+        reached[b] = uniform_at(seed_key, _REPORT_LOSS, robots[b], step, 0, 0) >= p_noise
+        if reached[b]:
+            answered[b] = uniform_at(seed_key, _REPLY_LOSS, robots[b], step, 0, 0) >= p_noise
+    return reached, answered
 
 
 @nb.njit(cache=True)

@@ -71,9 +71,17 @@ def test_delivery_does_not_depend_on_row_order() -> None:
     np.testing.assert_array_equal(senders_a, senders_b)
 
 
-def test_caita_legs_are_lost_at_p_noise() -> None:
-    ok = medium(0.3).leg(0, np.arange(20_000), Stream.REPORT_LOSS)
-    assert abs(ok.mean() - 0.7) < 0.015
+def test_caita_legs_are_lost_at_p_noise_each_and_keyed_by_robot() -> None:
+    m, robots = medium(0.3), np.arange(20_000)
+    reached, answered = m.round_trip(4, robots)
+    assert abs(reached.mean() - 0.7) < 0.015
+    assert abs(answered.mean() - 0.49) < 0.015
+    assert not (answered & ~reached).any()
+    # Each leg is the generator's draw for (robot, step) on its own stream, whoever else reports.
+    np.testing.assert_array_equal(reached, m.rng.uniform(Stream.REPORT_LOSS, robots, 4)[:, 0] >= 0.3)
+    np.testing.assert_array_equal(answered, reached & (m.rng.uniform(Stream.REPLY_LOSS, robots, 4)[:, 0] >= 0.3))
+    some = robots[::7]
+    np.testing.assert_array_equal(m.round_trip(4, some)[1], answered[::7])
 
 
 @settings(max_examples=40, deadline=None)
