@@ -11,9 +11,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Protocol
 
+import numba as nb
 import numpy as np
 
 from aita_allocators.algorithms.information_centre import Replies, Reports
+from aita_allocators.core.interface import NestReply
 from aita_allocators.core.vocabulary import N_TASKS
 from aita_sim.radio import Medium, RadioCounts
 
@@ -61,3 +63,24 @@ def exchange(information_centre: ReportHandler, medium: Medium, reports: Reports
     delivered = hits + int(np.count_nonzero(answered))
     return Exchange(reached=reached, answered=answered, task=task, state=state, potential=potential, demand=demand,
                     counts=RadioCounts(sent=sent, lost=sent - delivered, delivered=delivered))
+
+
+def replies_by_robot(robots: int, reporters: np.ndarray, legs: Exchange) -> NestReply:
+    """Each of ``robots`` robots' reply from an exchange of the reports of ``reporters`` (robot
+    ids, row for row with the exchange): the answers that got back, nothing for the rest."""
+    return NestReply(*_replies_by_robot(robots, np.asarray(reporters, np.int64), legs.answered, legs.task,
+                                        legs.state, legs.potential))
+
+
+@nb.njit(cache=True)
+def _replies_by_robot(robots: int, reporters: np.ndarray, answered: np.ndarray, task: np.ndarray, state: np.ndarray,
+                      potential: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    delivered = np.zeros(robots, np.bool_)
+    out_task, out_state = np.zeros(robots, np.int8), np.zeros(robots, np.int8)
+    out_potential = np.zeros((robots, N_TASKS), np.int16)
+    for r in range(reporters.shape[0]):
+        if answered[r]:
+            j = reporters[r]
+            delivered[j], out_task[j], out_state[j] = True, task[r], state[r]
+            out_potential[j] = potential[r]
+    return delivered, out_task, out_state, out_potential

@@ -23,7 +23,7 @@ from aita_allocators.core.interface import Context, Inbox, NestReply, Observatio
 from aita_allocators.core.random import CounterRandom
 from aita_sim.config import Experiment
 from aita_sim.engine.progress import RunProgress
-from aita_sim.nest import exchange
+from aita_sim.nest import exchange, replies_by_robot
 from aita_sim.radio import Medium, RadioCounts
 from aita_sim.schedule import NestEvent, Schedule
 from aita_sim.world.arena import DUMP
@@ -110,12 +110,7 @@ class Simulation:
         legs = exchange(self.information_centre, self.medium, Reports(
             step=k, robot_ids=reporters, task=decision.task[reporters], state=decision.state[reporters],
             potential=decision.potential[reporters], work=obs.work_done[reporters], carrying=obs.carrying[reporters]))
-        self.reply = NestReply.nothing(self.ids.shape[0])
-        answered = reporters[legs.answered]
-        self.reply.delivered[answered] = True
-        self.reply.task[answered] = legs.task[legs.answered]
-        self.reply.state[answered] = legs.state[legs.answered]
-        self.reply.potential[answered] = legs.potential[legs.answered]
+        self.reply = replies_by_robot(self.ids.shape[0], reporters, legs)
         return legs.counts
 
     def done(self) -> bool:
