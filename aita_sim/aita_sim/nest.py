@@ -49,20 +49,47 @@ def exchange(information_centre: ReportHandler, medium: Medium, reports: Reports
     if hits == rows and rows:  # the common case: the batch and the replies pass as they are
         replies = information_centre.handle(reports)
         task, state, potential, demand = replies.task, replies.state, replies.potential, replies.demand
-    else:
-        task, state = np.zeros(rows, np.int8), np.zeros(rows, np.int8)
-        potential, demand = np.zeros((rows, N_TASKS), np.int16), np.zeros((rows, N_TASKS))
+    else:  # only the reports that reached the nest; their replies spread back to their rows
+        answers = _NO_REPLIES
         if hits:
-            hit = np.flatnonzero(reached)
-            replies = information_centre.handle(Reports(
-                step=reports.step, robot_ids=ids[hit], task=reports.task[hit], state=reports.state[hit],
-                potential=reports.potential[hit], work=reports.work[hit], carrying=reports.carrying[hit]))
-            task[hit], state[hit], potential[hit], demand[hit] = (replies.task, replies.state, replies.potential,
-                                                                  replies.demand)
+            replies = information_centre.handle(Reports(reports.step, *_rows_where(
+                reached, ids, reports.task, reports.state, reports.potential, reports.work, reports.carrying)))
+            answers = (replies.task, replies.state, replies.potential, replies.demand)
+        task, state, potential, demand = _spread(reached, *answers)
     sent = rows + hits
     delivered = hits + int(np.count_nonzero(answered))
     return Exchange(reached=reached, answered=answered, task=task, state=state, potential=potential, demand=demand,
                     counts=RadioCounts(sent=sent, lost=sent - delivered, delivered=delivered))
+
+
+# What _spread takes when no report reached the nest.
+_NO_REPLIES = (np.zeros(0, np.int8), np.zeros(0, np.int8), np.zeros((0, N_TASKS), np.int16), np.zeros((0, N_TASKS)))
+
+
+@nb.njit(cache=True)
+def _rows_where(keep: np.ndarray, ids: np.ndarray, task: np.ndarray, state: np.ndarray, potential: np.ndarray,
+                work: np.ndarray, carrying: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The reports' columns at the rows ``keep`` marks (one call: seven numpy takes cost a
+    step's exchange more than the centre's answer)."""
+    at = np.flatnonzero(keep)
+    return ids[at], task[at], state[at], potential[at], work[at], carrying[at]
+
+
+@nb.njit(cache=True)
+def _spread(keep: np.ndarray, task: np.ndarray, state: np.ndarray, potential: np.ndarray, demand: np.ndarray
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Replies to the rows ``keep`` marks, in order, spread back to every row (zeros elsewhere)."""
+    rows = keep.shape[0]
+    out_task, out_state = np.zeros(rows, np.int8), np.zeros(rows, np.int8)
+    out_potential, out_demand = np.zeros((rows, N_TASKS), np.int16), np.zeros((rows, N_TASKS))
+    h = 0
+    for r in range(rows):
+        if keep[r]:
+            out_task[r], out_state[r] = task[h], state[h]
+            out_potential[r], out_demand[r] = potential[h], demand[h]
+            h += 1
+    return out_task, out_state, out_potential, out_demand
 
 
 def replies_by_robot(robots: int, reporters: np.ndarray, legs: Exchange) -> NestReply:

@@ -2,6 +2,8 @@
 (why: :mod:`aita_allocators.warm_up`): throwaway copies stepped once through their paths."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from aita_allocators.algorithms import create_information_centre, uses_nest
@@ -23,7 +25,8 @@ def radio(exp: Experiment) -> None:
 
 def nest(exp: Experiment) -> None:
     """Three steps of one robot's reports (idle, working, carrying) through a throwaway
-    information centre and medium (allocators with a nest side; nothing otherwise)."""
+    information centre and medium, then reports lost on their way (all of a step's, and some:
+    the exchange's other paths) (allocators with a nest side; nothing otherwise)."""
     if not uses_nest(exp.run.allocator):
         return
     rng = CounterRandom(exp.run.seed)
@@ -35,3 +38,15 @@ def nest(exp: Experiment) -> None:
             step=step, robot_ids=np.zeros(1, np.int64), task=np.array([NO_TASK + step], np.int8),
             state=np.array([step % 2], np.int8), potential=np.full((1, N_TASKS), step, np.int16),
             work=np.full((1, N_TASKS), step, np.uint32), carrying=np.array([step == 2])))
+    # A step's reports all lost, then some lost and some not: whichever way the run's own
+    # radio draws, the lock step meets no path compiled for the first time.
+    every = np.array([0, min(1, exp.run.robots - 1)], np.int64)
+    batch = Reports(step=3, robot_ids=every, task=np.zeros(2, np.int8), state=np.zeros(2, np.int8),
+                    potential=np.zeros((2, N_TASKS), np.int16), work=np.zeros((2, N_TASKS), np.uint32),
+                    carrying=np.zeros(2, np.bool_))
+    exchange(centre, Medium(replace(exp.radio, p_noise=1.0), rng), batch)
+    halves = Medium(replace(exp.radio, p_noise=0.5), CounterRandom(0))
+    for step in range(4, 100):
+        legs = exchange(centre, halves, replace(batch, step=step))
+        if legs.reached.any() and not legs.reached.all():
+            break

@@ -16,7 +16,7 @@ import numpy as np
 from runpy import run_path
 kernels = run_path(sys.argv[2])  # tests/compiled_kernels.py
 signatures, new_since = kernels["signatures"], kernels["new_since"]
-from aita_allocators.algorithms import create_information_centre
+from aita_allocators.algorithms import create_information_centre, uses_nest
 from aita_allocators.algorithms.information_centre import Reports
 from aita_allocators.core.interface import Context
 from aita_allocators.core.random import CounterRandom
@@ -33,7 +33,7 @@ before = signatures()
 rng = np.random.default_rng(1)
 medium = Medium(exp.radio, CounterRandom(exp.run.seed))
 context = Context(roster=8, demand=exp.demand, gone_after=exp.run.gone_after, rng=CounterRandom(exp.run.seed))
-centre = create_information_centre(exp.run.allocator, exp.allocator_params, context) if sys.argv[1] == "caita" else None
+centre = create_information_centre(exp.run.allocator, exp.allocator_params, context) if uses_nest(sys.argv[1]) else None
 for step in range(80):
     senders = np.flatnonzero(rng.random(8) < 0.7)
     medium.broadcast(step, senders, rng.random((8, 2)) * 10, rng.random(8) < 0.9)
@@ -49,7 +49,7 @@ print(new_since(before))
 """
 
 
-@pytest.mark.parametrize("allocator", ["caita", "daita"])
+@pytest.mark.parametrize("allocator", ["caita", "nest_auction", "daita"])
 def test_after_the_warm_up_the_radio_and_the_nest_compile_nothing(allocator: str) -> None:
     done = subprocess.run([sys.executable, "-c", _SCRIPT, allocator, HELPER], capture_output=True, text=True,
                           timeout=300)
