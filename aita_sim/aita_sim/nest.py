@@ -52,14 +52,22 @@ def exchange(information_centre: ReportHandler, medium: Medium, reports: Reports
     else:  # only the reports that reached the nest; their replies spread back to their rows
         answers = _NO_REPLIES
         if hits:
-            replies = information_centre.handle(Reports(reports.step, *_rows_where(
-                reached, ids, reports.task, reports.state, reports.potential, reports.work, reports.carrying)))
+            replies = information_centre.handle(reports_where(
+                reports.step, reached, ids, reports.task, reports.state, reports.potential, reports.work,
+                reports.carrying))
             answers = (replies.task, replies.state, replies.potential, replies.demand)
         task, state, potential, demand = _spread(reached, *answers)
     sent = rows + hits
     delivered = hits + int(np.count_nonzero(answered))
     return Exchange(reached=reached, answered=answered, task=task, state=state, potential=potential, demand=demand,
                     counts=RadioCounts(sent=sent, lost=sent - delivered, delivered=delivered))
+
+
+def reports_where(step: int, keep: np.ndarray, robot_ids: np.ndarray, task: np.ndarray, state: np.ndarray,
+                  potential: np.ndarray, work: np.ndarray, carrying: np.ndarray) -> Reports:
+    """The reports of step ``step`` of the rows ``keep`` marks, from columns row for row with
+    it (one compiled call: seven numpy takes cost a step's exchange more than the centre's answer)."""
+    return Reports(step, *_rows_where(keep, robot_ids, task, state, potential, work, carrying))
 
 
 # What _spread takes when no report reached the nest.
@@ -70,8 +78,7 @@ _NO_REPLIES = (np.zeros(0, np.int8), np.zeros(0, np.int8), np.zeros((0, N_TASKS)
 def _rows_where(keep: np.ndarray, ids: np.ndarray, task: np.ndarray, state: np.ndarray, potential: np.ndarray,
                 work: np.ndarray, carrying: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """The reports' columns at the rows ``keep`` marks (one call: seven numpy takes cost a
-    step's exchange more than the centre's answer)."""
+    """:func:`reports_where`'s columns."""
     at = np.flatnonzero(keep)
     return ids[at], task[at], state[at], potential[at], work[at], carrying[at]
 

@@ -18,12 +18,11 @@ from typing import Any
 import numpy as np
 
 from aita_allocators.algorithms import create, create_information_centre, uses_nest
-from aita_allocators.algorithms.information_centre import Reports
 from aita_allocators.core.interface import Context, Inbox, NestReply, Observation
 from aita_allocators.core.random import CounterRandom
 from aita_sim.config import Experiment
 from aita_sim.engine.progress import RunProgress
-from aita_sim.nest import exchange, replies_by_robot
+from aita_sim.nest import exchange, replies_by_robot, reports_where
 from aita_sim.radio import Medium, RadioCounts
 from aita_sim.schedule import NestEvent, Schedule
 from aita_sim.world.arena import DUMP
@@ -106,11 +105,10 @@ class Simulation:
 
     def _reports(self, k: int, decision: Any, live: np.ndarray, obs: Observation) -> RadioCounts:
         assert self.information_centre is not None
-        reporters = np.flatnonzero(decision.report & live)
-        legs = exchange(self.information_centre, self.medium, Reports(
-            step=k, robot_ids=reporters, task=decision.task[reporters], state=decision.state[reporters],
-            potential=decision.potential[reporters], work=obs.work_done[reporters], carrying=obs.carrying[reporters]))
-        self.reply = replies_by_robot(self.ids.shape[0], reporters, legs)
+        reports = reports_where(k, decision.report & live, self.ids, decision.task, decision.state, decision.potential,
+                                obs.work_done, obs.carrying)
+        legs = exchange(self.information_centre, self.medium, reports)
+        self.reply = replies_by_robot(self.ids.shape[0], reports.robot_ids, legs)
         return legs.counts
 
     def done(self) -> bool:
