@@ -28,8 +28,9 @@ import numba as nb
 import numpy as np
 
 from aita_allocators.core.gossip import Belief, TaskGossipAllocator, TaskState
-from aita_allocators.core.gossip_table import GossipTable
-from aita_allocators.core.interface import Observation
+from aita_allocators.core.gossip_table import GossipTable, _note_self, _refresh
+from aita_allocators.core.interface import Decision, Observation
+from aita_allocators.core.simple_states import compiled_state_of, decision_for
 from aita_allocators.core.typed_config import require, sub
 from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_TASKS, NO_TASK
 
@@ -59,6 +60,18 @@ class Cbaa(TaskGossipAllocator[CbaaParams]):
     def round_period(self) -> int:
         """Consensus needs gossip to spread between two rounds."""
         return self.params.round_period
+
+    def step(self, state: TaskState, obs: Observation) -> tuple[TaskState, Decision]:
+        """The template's step (:class:`GossipAllocator`), in one compiled call with whole tables
+        (:func:`_whole_table_step`)."""
+        if type(state.memory) is not GossipTable:
+            return super().step(state, obs)
+        table = state.memory
+        task, labelled, believed = _whole_table_step(
+            *table.kernel_inputs(obs.inbox, obs.step, obs.work_done, self.context.demand),
+            self.context.gone_after, obs.step % self.params.round_period == 0, np.asarray(self.free(obs), np.bool_),
+            state.task, np.asarray(obs.robot_ids, np.int64), float(self.params.stickiness), self.context.roster)
+        return TaskState(task, table), decision_for(task, believed, labelled)
 
     def act(self, state: TaskState, obs: Observation, belief: Belief, free: np.ndarray) -> TaskState:
         """On round steps the free robots run consensus then auction (the state in place)."""
@@ -117,3 +130,29 @@ def _round(robot_ids: np.ndarray, demand: np.ndarray, task: np.ndarray, state: n
         if np.isfinite(score[choice]):
             out[b] = choice
     return out
+
+
+@nb.njit(cache=True)
+def _whole_table_step(packet: np.ndarray, p_task: np.ndarray, p_state: np.ndarray, p_work: np.ndarray,
+                      p_heard: np.ndarray, table_ids: np.ndarray, step: int, work: np.ndarray, t_task: np.ndarray,
+                      t_state: np.ndarray, t_work: np.ndarray, t_heard: np.ndarray, initial_0: float,
+                      initial_1: float, initial_2: float, grown: float, gone_after: int, round_step: bool,
+                      free: np.ndarray, task: np.ndarray, robots: np.ndarray, stickiness: float, roster: int
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:meth:`GossipAllocator.step` of CBAA with whole tables, as one call: merge, note oneself
+    with the task held, believe the demand; on a round step the free robots' :func:`_round`;
+    note oneself with the new task. Returns the tasks, their AITA labels and the believed
+    demand; the template's kernels in its order."""
+    demand = _refresh(packet, p_task, p_state, p_work, p_heard, table_ids, step, task, compiled_state_of(task), work,
+                      t_task, t_state, t_work, t_heard, initial_0, initial_1, initial_2, grown)
+    new_task = task
+    if round_step and free.any():
+        won = _round(robots, demand, t_task, t_state, t_work, t_heard, step, gone_after, stickiness, roster,
+                     FIRST_WORKING_STATE)
+        new_task = task.copy()
+        for b in range(task.shape[0]):
+            if free[b]:
+                new_task[b] = won[b]
+    labelled = compiled_state_of(new_task)
+    _note_self(table_ids, step, new_task, labelled, work, t_task, t_state, t_work, t_heard)
+    return new_task, labelled, demand

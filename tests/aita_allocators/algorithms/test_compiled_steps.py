@@ -1,6 +1,6 @@
 """Allocators whose whole step is one compiled call (DAITA, response threshold, PSI, GTA's
-herd, with whole tables) against the gossip template's dozen calls: on the same random inboxes, carrying, work
-and departures, every decision and every table entry alike, every step."""
+herd, CBAA, with whole tables) against the gossip template's dozen calls: on the same random
+inboxes, carrying, work and departures, every decision and every table entry alike, every step."""
 from __future__ import annotations
 
 import numpy as np
@@ -23,6 +23,8 @@ CASES = [
     ("psi", {"start": "forager", "moves_while_carrying": True}, {}),
     ("gta", {}, {}),
     ("gta", {"never_idle": True}, {}),
+    ("cbaa", {}, {}),
+    ("cbaa", {"round_period": 1, "stickiness": 0.0}, {}),
 ]
 
 
