@@ -7,6 +7,10 @@ import numpy as np
 
 # Below this many robots checking every pair is cheaper than building a cell list.
 DENSE_LIMIT = 64
+# Cells per robot of a cell list (when its reach allows cells so small): at one per robot, a
+# crowd in the nest (hundreds of robots where a 1,000-robot swarm comes home) packed a hundred
+# robots into a cell and every query walked nine such; sixteen keep a cell to a few robots.
+CELLS_PER_ROBOT = 16
 
 
 @nb.njit(cache=True)
@@ -28,8 +32,8 @@ def cell_of(x: float, y: float, half_w: float, half_h: float, width: float, nx: 
 def cell_list(pos: np.ndarray, members: np.ndarray, cell: float, half_w: float, half_h: float
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, int, float]:
     """Chains of ``members`` per grid cell: head[cell] -> first member row, nxt[row] -> next.
-    The grid is :func:`grid_of`'s for cells at least ``cell`` wide."""
-    cell, nx, ny = grid_of(cell, half_w, half_h, members.shape[0])
+    The grid is :func:`grid_of`'s for cells at least ``cell`` wide, ``CELLS_PER_ROBOT`` per robot."""
+    cell, nx, ny = grid_of(cell, half_w, half_h, members.shape[0] * CELLS_PER_ROBOT)
     head = np.full(nx * ny, -1, np.int64)
     nxt = np.full(members.shape[0], -1, np.int64)
     cells = np.empty(members.shape[0], np.int64)
