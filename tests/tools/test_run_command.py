@@ -88,6 +88,8 @@ def test_bench_prints_json_rows(tmp_path: Path) -> None:
     row = json.loads(result.stdout.splitlines()[0])
     assert {"engine", "robots", "allocator", "steps_per_s", "robot_steps_per_s"} <= set(row)
     assert row["engine"] == "inproc" and row["robots"] == 40 and row["robot_steps_per_s"] > 0
+    # The hypervisor's share of the machine meanwhile (this machine is Linux: /proc/stat is there).
+    assert 0.0 <= row["host_steal"] <= 1.0
     assert json.loads((tmp_path / "bench.json").read_text())["rows"][0]["robots"] == 40
 
 

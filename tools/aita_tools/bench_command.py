@@ -11,6 +11,8 @@ and DAITA at 100, all nodes live, the recorder on.
 Each case is measured ``--repeat`` times (in-process: consecutive blocks of one run; node set:
 whole runs) and its row gives the median, with every run's speed beside it: this host's speed
 swings by up to two on a shared machine, within minutes, and one run can land in a dip.
+Every row names ``host_steal``, the share of the machine's CPU time its hypervisor took
+meanwhile (:mod:`aita_tools.host_steal`), where those swings come from.
 """
 from __future__ import annotations
 
@@ -23,6 +25,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from aita_tools import host_steal
 from aita_tools.config_files import load, load_experiment
 from aita_tools.errors import UserError
 from aita_tools.paths import config_path
@@ -94,6 +97,10 @@ def scaled(robots: int, allocator: str, steps: int, overrides: tuple[str, ...] =
             *overrides]
 
 
+def _percent(share: float | None) -> str:
+    return "unknown" if share is None else f"{100 * share:.0f} %"
+
+
 def _with_overrides(row: dict[str, Any], overrides: tuple[str, ...]) -> dict[str, Any]:
     """A result row, naming the overrides it was measured with (if any)."""
     return {**row, "set": list(overrides)} if overrides else row
@@ -110,17 +117,19 @@ def measure_inproc(robots: int, allocator: str, steps: int, overrides: tuple[str
     for _ in range(min(50, steps)):
         sim.step()
     runs = []
+    cpu = host_steal.read()
     for _ in range(repeat):
         started = time.perf_counter()
         for _ in range(steps):
             sim.step()
         runs.append(steps / (time.perf_counter() - started))
+    steal = host_steal.steal_share(cpu, host_steal.read())
     speed = statistics.median(runs)
     return _with_overrides({"engine": "inproc", "robots": robots, "allocator": allocator, "steps": steps,
                             "steps_per_s": round(speed, 1), "robot_steps_per_s": round(speed * robots, 1),
                             "us_per_robot_step": round(1e6 / (speed * robots), 2),
                             "runs_steps_per_s": [round(v, 1) for v in runs],
-                            "avoidance": exp.world.robot.avoidance}, overrides)
+                            "avoidance": exp.world.robot.avoidance, "host_steal": steal}, overrides)
 
 
 def measure_recorded(robots: int, allocator: str, steps: int, overrides: tuple[str, ...] = ()) -> dict[str, Any]:
@@ -143,6 +152,7 @@ def measure_recorded(robots: int, allocator: str, steps: int, overrides: tuple[s
         recorded_sim.step()
     block = max(exp.record.batch_steps, steps // 4, 1)
     plain_wall = recorded_wall = 0.0
+    cpu = host_steal.read()
     with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp, StepRecorder(Path(tmp) / "bag", exp) as recorder:
         recorder.drain()  # the writer up and its bag open
         for done in range(0, steps, block):
@@ -161,7 +171,8 @@ def measure_recorded(robots: int, allocator: str, steps: int, overrides: tuple[s
     recorded, unrecorded = steps / recorded_wall, steps / plain_wall
     row = {"engine": "inproc", "robots": robots, "allocator": allocator, "steps": steps, "recorded": True,
            "status_every": exp.record.status_every, "writer": exp.record.writer, "steps_per_s": round(recorded, 1),
-           "unrecorded_steps_per_s": round(unrecorded, 1), "recorded_share": round(recorded / unrecorded, 3)}
+           "unrecorded_steps_per_s": round(unrecorded, 1), "recorded_share": round(recorded / unrecorded, 3),
+           "host_steal": host_steal.steal_share(cpu, host_steal.read())}
     return _with_overrides(row, overrides)
 
 
@@ -178,6 +189,7 @@ def bench_ros(args: Any) -> list[dict[str, Any]]:
         exp = load_experiment("default.yaml", ["run.target_processed=null", *args.set],
                               allocator=allocator, robots=robots, steps=steps)
         speeds, startups = [], []
+        cpu = host_steal.read()
         for _ in range(args.repeat):
             with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp:
                 out = Path(tmp) / "run"
@@ -189,13 +201,14 @@ def bench_ros(args: Any) -> list[dict[str, Any]]:
         row = {"engine": "ros", "robots": robots, "allocator": exp.run.allocator, "steps": steps,
                "steps_per_s": round(speed, 1), "robot_steps_per_s": round(speed * robots, 1),
                "startup_s": round(statistics.median(startups), 2), "startup_max_s": round(max(startups), 2),
-               "runs_steps_per_s": [round(v, 1) for v in speeds]}
+               "runs_steps_per_s": [round(v, 1) for v in speeds],
+               "host_steal": host_steal.steal_share(cpu, host_steal.read())}
         row = _with_overrides(row, tuple(args.set))
         rows.append(row)
         print(json.dumps(row) if args.json else
               f"    ros {robots:>6} {row['allocator']:>9} {row['steps_per_s']:>10.1f} steps/s "
               f"{row['robot_steps_per_s']:>12.0f} robot-steps/s, first step after {row['startup_s']:.1f} s "
-              f"(at most {row['startup_max_s']:.1f})",
+              f"(at most {row['startup_max_s']:.1f}), host steal {_percent(row['host_steal'])}",
               flush=True)
     return rows
 
@@ -229,7 +242,8 @@ def main(args: argparse.Namespace) -> int:
             else:
                 print(f"{row['engine']:>7} {row['robots']:>6} {row['allocator']:>9} "
                       f"{row['steps_per_s']:>10.1f} steps/s "
-                      f"{row['robot_steps_per_s']:>12.0f} robot-steps/s {row['us_per_robot_step']:>7.2f} us/robot-step",
+                      f"{row['robot_steps_per_s']:>12.0f} robot-steps/s "
+                      f"{row['us_per_robot_step']:>7.2f} us/robot-step, host steal {_percent(row['host_steal'])}",
                       flush=True)
         if (40, "daita", ()) in cases:
             # What recording costs, on the README's main job (experiment 1, DAITA, 40 robots).
