@@ -66,3 +66,18 @@ def test_the_tally_is_what_numpy_counts(n: int, m: int, seed: int) -> None:
     assert processed == np.count_nonzero(stage == PROCESSED)
     np.testing.assert_array_equal(total, work.sum(axis=0, dtype=np.int64))
     assert supply.dtype == total.dtype == np.int64
+
+
+def test_a_crowd_keeps_its_cells_small() -> None:
+    """Half of 1,000 robots packed into 2 m x 2 m of a 50 m x 35 m arena (a big swarm home at
+    its nest): a cell of the list holds a few of them, so a query walks tens, not hundreds."""
+    rng = np.random.default_rng(0)
+    points = np.concatenate([rng.uniform(-1, 1, (500, 2)), rng.uniform((-25, -17.5), (25, 17.5), (500, 2))])
+    head, nxt, _, _, _, _ = cells.cell_list(points, np.arange(1000), 0.112, 25.0, 17.5)
+    longest = 0
+    for first in head[head >= 0]:
+        length, row = 0, first
+        while row >= 0:
+            length, row = length + 1, nxt[row]
+        longest = max(longest, length)
+    assert longest <= 40  # one cell per robot put ~200 of the crowd in one
