@@ -122,7 +122,7 @@ def test_a_replay_shows_every_snapshot_in_foxglove(tmp_path: Path) -> None:
 def test_bag_play_delivers_the_whole_bag_to_waiting_subscribers_at_high_rates(tmp_path: Path) -> None:
     """A subscriber waiting before the replay gets every message of its topics, at 50x."""
     import rclpy
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
     from rosbags.highlevel import AnyReader
     from rosgraph_msgs.msg import Clock
 
@@ -147,8 +147,10 @@ def test_bag_play_delivers_the_whole_bag_to_waiting_subscribers_at_high_rates(tm
 
     for topic, cls in topics.items():
         durability = DurabilityPolicy.TRANSIENT_LOCAL if topic == "/world/snapshot" else DurabilityPolicy.VOLATILE
-        node.create_subscription(cls, topic, count(topic), QoSProfile(depth=10, durability=durability,
-                                                                      reliability=ReliabilityPolicy.RELIABLE))
+        # Keeping every sample, as a recorder does: a reader's own history of ten overflowed when
+        # the host was slow and lost a few of the 50x clock (the player had sent them all).
+        node.create_subscription(cls, topic, count(topic), QoSProfile(
+            history=HistoryPolicy.KEEP_ALL, durability=durability, reliability=ReliabilityPolicy.RELIABLE))
     from rclpy.executors import SingleThreadedExecutor
 
     executor = SingleThreadedExecutor(context=context)
