@@ -94,12 +94,14 @@ def test_bench_prints_json_rows(tmp_path: Path) -> None:
 
 
 def test_bench_gives_the_median_of_its_runs_and_lists_them(tmp_path: Path) -> None:
-    result = aita("bench", "--json", "--robots", "40", "--allocator", "rnd", "--steps", "40", "--repeat", "3",
+    result = aita("bench", "--json", "--robots", "40", "--allocator", "rnd", "--steps", "3000", "--repeat", "3",
                   "--out", str(tmp_path))
     assert result.returncode == 0, result.stderr
     row = json.loads(result.stdout.splitlines()[0])
     runs = row["runs_steps_per_s"]
     assert len(runs) == 3 and row["steps_per_s"] == sorted(runs)[1]
+    # Each run's hypervisor share beside its speed, so a slow run can be matched to a slow host.
+    assert len(row["runs_host_steal"]) == 3 and all(0.0 <= s <= 1.0 for s in row["runs_host_steal"])
     assert row["robot_steps_per_s"] == pytest.approx(40 * row["steps_per_s"], rel=1e-3)
     bad = aita("bench", "--robots", "40", "--repeat", "0", "--out", str(tmp_path))
     assert bad.returncode != 0 and len(bad.stderr.strip().splitlines()) == 1 and "--repeat" in bad.stderr

@@ -116,20 +116,23 @@ def measure_inproc(robots: int, allocator: str, steps: int, overrides: tuple[str
     sim = Simulation(exp)
     for _ in range(min(50, steps)):
         sim.step()
-    runs = []
+    runs, steals = [], []
     cpu = host_steal.read()
     for _ in range(repeat):
+        run_cpu = host_steal.read()
         started = time.perf_counter()
         for _ in range(steps):
             sim.step()
         runs.append(steps / (time.perf_counter() - started))
+        steals.append(host_steal.steal_share(run_cpu, host_steal.read()))
     steal = host_steal.steal_share(cpu, host_steal.read())
     speed = statistics.median(runs)
     return _with_overrides({"engine": "inproc", "robots": robots, "allocator": allocator, "steps": steps,
                             "steps_per_s": round(speed, 1), "robot_steps_per_s": round(speed * robots, 1),
                             "us_per_robot_step": round(1e6 / (speed * robots), 2),
                             "runs_steps_per_s": [round(v, 1) for v in runs],
-                            "avoidance": exp.world.robot.avoidance, "host_steal": steal}, overrides)
+                            "avoidance": exp.world.robot.avoidance, "host_steal": steal,
+                            "runs_host_steal": steals}, overrides)
 
 
 def measure_recorded(robots: int, allocator: str, steps: int, overrides: tuple[str, ...] = ()) -> dict[str, Any]:
@@ -188,21 +191,24 @@ def bench_ros(args: Any) -> list[dict[str, Any]]:
         steps = args.steps or 1000
         exp = load_experiment("default.yaml", ["run.target_processed=null", *args.set],
                               allocator=allocator, robots=robots, steps=steps)
-        speeds, startups = [], []
+        speeds, startups, steals = [], [], []
         cpu = host_steal.read()
         for _ in range(args.repeat):
+            run_cpu = host_steal.read()
             with tempfile.TemporaryDirectory(prefix="aita-bench-") as tmp:
                 out = Path(tmp) / "run"
                 run_folder.prepare(out, exp)
                 timings: dict[str, float] = {}
                 speeds.append(steps / run_ros(exp, out, progress=False, timings=timings))
                 startups.append(timings.get("startup_s", float("nan")))
+            steals.append(host_steal.steal_share(run_cpu, host_steal.read()))
         speed = statistics.median(speeds)
         row = {"engine": "ros", "robots": robots, "allocator": exp.run.allocator, "steps": steps,
                "steps_per_s": round(speed, 1), "robot_steps_per_s": round(speed * robots, 1),
                "startup_s": round(statistics.median(startups), 2), "startup_max_s": round(max(startups), 2),
                "runs_steps_per_s": [round(v, 1) for v in speeds],
-               "host_steal": host_steal.steal_share(cpu, host_steal.read())}
+               "runs_startup_s": [round(v, 2) for v in startups],
+               "host_steal": host_steal.steal_share(cpu, host_steal.read()), "runs_host_steal": steals}
         row = _with_overrides(row, tuple(args.set))
         rows.append(row)
         print(json.dumps(row) if args.json else
