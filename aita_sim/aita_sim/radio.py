@@ -6,6 +6,16 @@ that arrive at a robot in one step it keeps at most ``capacity`` (one), chosen a
 CAITA's report and reply legs are single transmissions, lost with ``p_noise``. Every draw is
 keyed by (seed, sender, receiver, step), so the ROS radio node, which wraps this same
 object, delivers exactly what the in-process engine does.
+
+``draws`` says how a broadcast step is drawn. ``pairs`` (the default): every (sender,
+receiver) pair in range draws its loss and its priority for the receiver's one slot, the
+highest priority kept; the cost grows with the senders in range of each receiver (all
+others at 40 robots, 650 of them in the crowd at a 1,000-robot nest). ``receivers``: each
+receiver counts its senders in range (k), draws how many of them it lost (k coin flips, two
+to a 64-bit draw, ``p_noise`` to 2^-32) and, unless it lost all, keeps one of the k, each as
+likely. That is the same distribution: with independent losses and priorities the kept
+packet is equally likely any of the k, whatever the number lost, so what arrives and the
+counts are distributed as with ``pairs``; the draws themselves differ, so runs differ.
 """
 from __future__ import annotations
 
@@ -23,25 +33,30 @@ from aita_allocators.core.random import (
     stream_key,
     uniform_at,
     uniform_of,
+    word_of,
 )
 from aita_allocators.core.typed_config import require, sub
 
 _LOSS, _CAPACITY = int(Stream.RADIO_LOSS), int(Stream.RADIO_CAPACITY)
+_RECEIVER_LOSS, _RECEIVER_PICK = int(Stream.RECEIVER_LOSS), int(Stream.RECEIVER_PICK)
+DRAWS = ("pairs", "receivers")
 
 
 @dataclass(frozen=True)
 class RadioParams:
-    """Loss, range and capacity."""
+    """Loss, range and capacity, and how a broadcast step is drawn."""
 
     p_noise: float
     comm_range: float
     capacity: int
+    draws: str = "pairs"
 
     def validate(self, prefix: str) -> None:
         require(0.0 <= self.p_noise <= 1.0, sub(prefix, "p_noise"),
                 f"must be a probability in [0, 1], got {self.p_noise}")
         require(self.comm_range >= 0, sub(prefix, "comm_range"), "must be >= 0 metres")
         require(self.capacity == 1, sub(prefix, "capacity"), "only a capacity of 1 packet per step is modelled")
+        require(self.draws in DRAWS, sub(prefix, "draws"), f"must be one of {', '.join(DRAWS)}, got {self.draws!r}")
 
 
 @dataclass
@@ -88,8 +103,9 @@ class Medium:
         receivers = np.flatnonzero(listening)
         if senders.size == 0 or receivers.size == 0:
             return Delivery(np.full(n, -1, np.int64))
-        out, tally = _deliver(self.rng.seed_key, step, senders, receivers, np.asarray(positions, np.float64),
-                              self.params.comm_range, self.params.p_noise, n)
+        deliver = _deliver_by_receivers if self.params.draws == "receivers" else _deliver
+        out, tally = deliver(self.rng.seed_key, step, senders, receivers, np.asarray(positions, np.float64),
+                             self.params.comm_range, self.params.p_noise, n)
         sent, lost, out_of_range, arrived, delivered = tally.tolist()
         return Delivery(out, RadioCounts(sent=sent, lost=lost, out_of_range=out_of_range,
                                          dropped_capacity=arrived - delivered, delivered=delivered))
@@ -205,6 +221,41 @@ def _deliver(seed_key: np.uint64, step: int, senders: np.ndarray, receivers: np.
 
 
 @nb.njit(cache=True)
+def _grid(senders: np.ndarray, positions: np.ndarray, cell: float,
+          rows: np.ndarray) -> tuple[float, float, float, int, int, np.ndarray, np.ndarray]:
+    """The senders on a grid of cells at least ``cell`` wide (at most so many cells per
+    axis) from their lowest corner: that corner, the cells' width, columns and rows, where
+    each cell's senders begin in ``order`` (column by column, a column's cells one run) and
+    ``order`` itself, the sender rows sorted by cell (a counting sort, in the order of
+    ``rows`` within a cell)."""
+    m = senders.shape[0]
+    x0, y0 = positions[senders[0], 0], positions[senders[0], 1]
+    x1, y1 = x0, y0
+    for row in range(m):
+        x0, y0 = min(x0, positions[senders[row], 0]), min(y0, positions[senders[row], 1])
+        x1, y1 = max(x1, positions[senders[row], 0]), max(y1, positions[senders[row], 1])
+    cell = max(cell, max(x1 - x0, y1 - y0) / (_MAX_CELLS_PER_AXIS - 1))
+    gx = gy = 1
+    cx, cy = np.empty(m, np.int64), np.empty(m, np.int64)
+    for row in range(m):
+        cx[row] = int((positions[senders[row], 0] - x0) / cell)
+        cy[row] = int((positions[senders[row], 1] - y0) / cell)
+        gx, gy = max(gx, cx[row] + 1), max(gy, cy[row] + 1)
+    start = np.zeros(gx * gy + 1, np.int64)
+    for row in range(m):
+        start[cx[row] * gy + cy[row] + 1] += 1
+    for c in range(gx * gy):
+        start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    order = np.empty(m, np.int64)
+    for row in rows:
+        c = cx[row] * gy + cy[row]
+        order[fill[c]] = row
+        fill[c] += 1
+    return x0, y0, cell, gx, gy, start, order
+
+
+@nb.njit(cache=True)
 def _broadcast_by_cells(seed_key: np.uint64, step: int, senders: np.ndarray, receivers: np.ndarray,
                         positions: np.ndarray, range2: float, p_noise: float, n: int,
                         cell: float) -> tuple[np.ndarray, np.ndarray]:
@@ -215,30 +266,7 @@ def _broadcast_by_cells(seed_key: np.uint64, step: int, senders: np.ndarray, rec
     out = np.full(n, -1, np.int64)
     tally = np.zeros(5, np.int64)
     m = senders.shape[0]
-    x0, y0 = positions[senders[0], 0], positions[senders[0], 1]
-    x1, y1 = x0, y0
-    for row in range(m):
-        x0, y0 = min(x0, positions[senders[row], 0]), min(y0, positions[senders[row], 1])
-        x1, y1 = max(x1, positions[senders[row], 0]), max(y1, positions[senders[row], 1])
-    cell = max(cell, max(x1 - x0, y1 - y0) / (_MAX_CELLS_PER_AXIS - 1))  # at most so many cells per axis
-    gx = gy = 1
-    cx, cy = np.empty(m, np.int64), np.empty(m, np.int64)
-    for row in range(m):
-        cx[row] = int((positions[senders[row], 0] - x0) / cell)
-        cy[row] = int((positions[senders[row], 1] - y0) / cell)
-        gx, gy = max(gx, cx[row] + 1), max(gy, cy[row] + 1)
-    # The senders sorted by cell (a counting sort, rows in order within a cell).
-    start = np.zeros(gx * gy + 1, np.int64)
-    for row in range(m):
-        start[cx[row] * gy + cy[row] + 1] += 1
-    for c in range(gx * gy):
-        start[c + 1] += start[c]
-    fill = start[:-1].copy()
-    order = np.empty(m, np.int64)
-    for row in range(m):
-        c = cx[row] * gy + cy[row]
-        order[fill[c]] = row
-        fill[c] += 1
+    x0, y0, cell, gx, gy, start, order = _grid(senders, positions, cell, np.arange(m))
     sx, sy, srow, sid = np.empty(m), np.empty(m), np.empty(m, np.int64), np.empty(m, np.int64)
     loss_key, priority_key = np.empty(m, np.uint64), np.empty(m, np.uint64)
     loss_base, priority_base = stream_key(seed_key, _LOSS, step), stream_key(seed_key, _CAPACITY, step)
@@ -284,6 +312,85 @@ def _broadcast_by_cells(seed_key: np.uint64, step: int, senders: np.ndarray, rec
         tally[3] += near_count - lost
         if best >= 0:
             out[r] = best
+            tally[4] += 1
+    return out, tally
+
+
+@nb.njit(cache=True)
+def _deliver_by_receivers(seed_key: np.uint64, step: int, senders: np.ndarray, receivers: np.ndarray,
+                          positions: np.ndarray, comm_range: float, p_noise: float,
+                          n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``draws: receivers`` (see the module): each receiver finds its k senders in range on a
+    grid of cells half a range wide, draws its losses as a count and keeps one of the k.
+
+    The k are listed in one order whatever the senders' rows: by cell (a grid that depends
+    only on the senders' positions and the range), then by robot id, so that the kept
+    packet is the same however the step's rows come. Returns what :func:`_deliver` does."""
+    out = np.full(n, -1, np.int64)
+    tally = np.zeros(5, np.int64)
+    m = senders.shape[0]
+    # The senders by cell, by robot id within a cell.
+    x0, y0, cell, gx, gy, start, order = _grid(senders, positions, comm_range / _CELLS_PER_RANGE * (1.0 + 1e-6) + 1e-9,
+                                               np.argsort(senders, kind="mergesort"))
+    sx, sy, srow, sid = np.empty(m), np.empty(m), np.empty(m, np.int64), np.empty(m, np.int64)
+    sent_by = np.zeros(n, np.int64)
+    for k in range(m):
+        row = order[k]
+        s = senders[row]
+        sx[k], sy[k], srow[k], sid[k] = positions[s, 0], positions[s, 1], row, s
+        sent_by[s] += 1
+    range2 = comm_range * comm_range
+    reach = int(np.ceil(comm_range / cell))
+    # A coin is lost when its 32 bits fall below this: p_noise to 2^-32 (1 loses every coin).
+    lose_below = np.uint64(min(int(round(p_noise * 4294967296.0)), 4294967296))
+    low_bits = np.uint64(0xFFFFFFFF)
+    loss_base, pick_base = stream_key(seed_key, _RECEIVER_LOSS, step), stream_key(seed_key, _RECEIVER_PICK, step)
+    runs = 2 * reach + 1
+    run_lo, run_hi, run_near = np.empty(runs, np.int64), np.empty(runs, np.int64), np.empty(runs, np.int64)
+    for r in receivers:
+        rx, ry = positions[r, 0], positions[r, 1]
+        ix, iy = int(np.floor((rx - x0) / cell)), int(np.floor((ry - y0) / cell))
+        # The senders in range counted a run of cells (a column's cells around the receiver)
+        # at a time: a branch-free count over slices compiles to vector instructions.
+        near = used = 0
+        low, high = max(iy - reach, 0), min(iy + reach + 1, gy)
+        for ax in range(max(ix - reach, 0), min(ix + reach + 1, gx)):
+            if low >= high:
+                break
+            lo, hi = start[ax * gy + low], start[ax * gy + high]
+            xs, ys, ids = sx[lo:hi], sy[lo:hi], sid[lo:hi]
+            count = 0
+            for q in range(hi - lo):
+                dx, dy = xs[q] - rx, ys[q] - ry
+                count += (dx * dx + dy * dy <= range2) & (ids[q] != r)
+            run_lo[used], run_hi[used], run_near[used] = lo, hi, count
+            used += 1
+            near += count
+        key = loss_base ^ robot_key(r)
+        lost = np.int64(0)
+        for j in range((near + 1) // 2):  # two coins a draw: the low and the high 32 bits
+            word = word_of(key, j)
+            lost += (word & low_bits) < lose_below
+            lost += ((word >> np.uint64(32)) < lose_below) & (2 * j + 1 < near)
+        sent = m - sent_by[r]
+        tally[0] += sent
+        tally[1] += lost
+        tally[2] += sent - near
+        tally[3] += near - lost
+        if lost < near:
+            # The kept one: the j-th of the k in their order (by run, then within the run).
+            j = min(int(uniform_of(pick_base ^ robot_key(r), 0) * near), near - 1)
+            run = 0
+            while j >= run_near[run]:
+                j -= run_near[run]
+                run += 1
+            for q in range(run_lo[run], run_hi[run]):
+                dx, dy = sx[q] - rx, sy[q] - ry
+                if dx * dx + dy * dy <= range2 and sid[q] != r:
+                    if j == 0:
+                        out[r] = srow[q]
+                        break
+                    j -= 1
             tally[4] += 1
     return out, tally
 

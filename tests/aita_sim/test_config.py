@@ -23,6 +23,7 @@ def test_default_is_experiment_1_with_40_daita_robots_at_p_noise_03(experiment) 
 
 @pytest.mark.parametrize("override, key", [
     ("radio.p_noise=1.5", "radio.p_noise"),
+    ("radio.draws=all", "radio.draws"),
     ("run.robots=0", "run.robots"),
     ("run.allocator=ants", "run.allocator"),
     ("arena.dump=[9.0, 0.0]", "arena.dump"),

@@ -10,8 +10,8 @@ from aita_allocators.core.random import CounterRandom, Stream
 from aita_sim.radio import Medium, RadioParams, _broadcast, _broadcast_by_cells, cell_size
 
 
-def medium(p_noise=0.3, comm_range=13.0, seed=0) -> Medium:
-    return Medium(RadioParams(p_noise=p_noise, comm_range=comm_range, capacity=1), CounterRandom(seed))
+def medium(p_noise=0.3, comm_range=13.0, seed=0, draws="pairs") -> Medium:
+    return Medium(RadioParams(p_noise=p_noise, comm_range=comm_range, capacity=1, draws=draws), CounterRandom(seed))
 
 
 def line(n, spacing):
@@ -120,3 +120,84 @@ def test_a_large_sparse_swarm_goes_by_cells_and_hears_only_its_neighbours() -> N
     c = d.counts
     assert c.sent == 10_000 * 9_999 == c.lost + c.out_of_range + c.dropped_capacity + c.delivered
     assert 0.95 < c.out_of_range / c.sent < 0.99  # pi 13^2 / (160 x 110) of the pairs are in range
+
+
+# ``draws: receivers``: each receiver draws its losses as a count and the packet it keeps.
+
+@pytest.mark.parametrize("p_noise", [0.0, 0.3, 0.7, 1.0])
+def test_receivers_draws_lose_at_p_noise(p_noise) -> None:
+    m, pos = medium(p_noise, draws="receivers"), line(41, 0.1)  # 40 in range of each: an even count of coins
+    lost = sent = delivered = 0
+    for step in range(50):
+        d = m.broadcast(step, np.arange(41), pos, np.ones(41, bool))
+        c = d.counts
+        assert c.sent == c.lost + c.out_of_range + c.dropped_capacity + c.delivered
+        assert c.delivered == int((d.packet >= 0).sum())
+        lost, sent, delivered = lost + c.lost, sent + c.sent, delivered + c.delivered
+    assert sent == 50 * 41 * 40
+    assert abs(lost / sent - p_noise) < 0.01
+    assert delivered == (0 if p_noise == 1.0 else 50 * 41)
+
+
+def test_receivers_draws_keep_each_sender_in_range_equally_often() -> None:
+    m, pos = medium(0.5, draws="receivers"), line(6, 0.1)
+    got = np.zeros(7, int)  # got[0]: nothing kept; got[1 + s]: sender s
+    for step in range(6000):
+        got[m.broadcast(step, np.arange(6), pos, np.ones(6, bool)).packet[0] + 1] += 1
+    # Nothing reaches robot 0 when all five others are lost (1/32), else each as often.
+    assert got[1] == 0 and abs(got[0] - 6000 / 32) < 60
+    assert np.all(np.abs(got[2:] - (6000 - got[0]) / 5) < 110)
+
+
+def test_receivers_draws_miss_everything_as_often_as_pair_draws() -> None:
+    """Three senders in range at p_noise 0.5: nothing arrives in an eighth of the steps, and
+    the counts agree on average with drawing every pair."""
+    pos = line(4, 0.1)
+    for draws in ("pairs", "receivers"):
+        m = medium(0.5, draws=draws)
+        missed = lost = 0
+        for step in range(8000):
+            d = m.broadcast(step, np.arange(4), pos, np.ones(4, bool))
+            missed += int(d.packet[0] < 0)
+            lost += d.counts.lost
+        assert abs(missed / 8000 - 1 / 8) < 0.012, draws
+        assert abs(lost / (8000 * 12) - 0.5) < 0.01, draws
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 300), side=st.floats(1.0, 200.0),
+       comm_range=st.sampled_from([0.0, 0.5, 3.0, 13.0, 40.0]), p_noise=st.sampled_from([0.0, 0.3, 1.0]))
+def test_receivers_draws_count_the_range_as_pair_draws_and_keep_a_sender_in_it(seed, n, side, comm_range,
+                                                                               p_noise) -> None:
+    """Whatever the density, range and loss: the same senders out of range as drawing every
+    pair, every kept packet from a sender in range, and the same deliveries however the
+    step's rows are ordered."""
+    rng = np.random.default_rng(seed)
+    pos = rng.uniform(0, side, (n, 2))
+    pos[rng.integers(0, n, n // 5)] = pos[0]  # robots on top of each other
+    senders = np.sort(rng.choice(n, size=int(rng.integers(1, n + 1)), replace=False))
+    listening = rng.random(n) < 0.9
+    pairs = medium(p_noise, comm_range, seed).broadcast(7, senders, pos, listening)
+    m = medium(p_noise, comm_range, seed, draws="receivers")
+    d = m.broadcast(7, senders, pos, listening)
+    assert (d.counts.sent, d.counts.out_of_range) == (pairs.counts.sent, pairs.counts.out_of_range)
+    got = np.flatnonzero(d.packet >= 0)
+    assert d.counts.delivered == got.size and not (d.packet[~listening] >= 0).any()
+    kept = senders[d.packet[got]]
+    assert (kept != got).all() and (np.hypot(*(pos[got] - pos[kept]).T) <= comm_range).all()
+    if p_noise == 0.0:  # everyone with a sender in range gets one
+        np.testing.assert_array_equal(d.packet >= 0, pairs.packet >= 0)
+    order = rng.permutation(senders.shape[0])
+    shuffled = m.broadcast(7, senders[order], pos, listening)
+    np.testing.assert_array_equal(np.where(shuffled.packet >= 0, senders[order][shuffled.packet], -1),
+                                  np.where(d.packet >= 0, senders[d.packet], -1))
+
+
+def test_receivers_draws_are_other_draws_than_pair_draws() -> None:
+    """The same distribution, not the same draws: over a few steps some receiver keeps
+    another packet (so a run with ``receivers`` is a run of its own)."""
+    pos = np.random.default_rng(0).uniform(0, 5, (30, 2))
+    a, b = medium(0.3), medium(0.3, draws="receivers")
+    differ = [not np.array_equal(a.broadcast(k, np.arange(30), pos, np.ones(30, bool)).packet,
+                                 b.broadcast(k, np.arange(30), pos, np.ones(30, bool)).packet) for k in range(5)]
+    assert all(differ)

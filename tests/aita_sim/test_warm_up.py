@@ -25,7 +25,7 @@ from aita_sim.nest import exchange
 from aita_sim.radio import Medium
 from aita_tools.config_files import load_experiment
 
-exp = load_experiment("default.yaml", [f"run.allocator={sys.argv[1]}", "run.robots=8"])
+exp = load_experiment("default.yaml", [f"run.allocator={sys.argv[1]}", "run.robots=8", *sys.argv[3:]])
 
 warm_up.radio(exp)
 warm_up.nest(exp)
@@ -49,9 +49,10 @@ print(new_since(before))
 """
 
 
-@pytest.mark.parametrize("allocator", ["caita", "nest_auction", "daita"])
-def test_after_the_warm_up_the_radio_and_the_nest_compile_nothing(allocator: str) -> None:
-    done = subprocess.run([sys.executable, "-c", _SCRIPT, allocator, HELPER], capture_output=True, text=True,
-                          timeout=300)
+@pytest.mark.parametrize("allocator, overrides", [("caita", ()), ("nest_auction", ()), ("daita", ()),
+                                                 ("daita", ("radio.draws=receivers",))])
+def test_after_the_warm_up_the_radio_and_the_nest_compile_nothing(allocator: str, overrides: tuple[str, ...]) -> None:
+    done = subprocess.run([sys.executable, "-c", _SCRIPT, allocator, HELPER, *overrides], capture_output=True,
+                          text=True, timeout=300)
     assert done.returncode == 0, done.stderr[-2000:]
     assert done.stdout.strip() == "none", f"compiled after the warm-up: {done.stdout.strip()}"

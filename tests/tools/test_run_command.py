@@ -220,5 +220,8 @@ def test_bench_measures_one_row_per_case_and_what_recording_keeps(tmp_path: Path
     result = aita("bench", "--json", "--robots", "40", "--allocator", "daita", "--steps", "30", "--out", str(tmp_path))
     rows = [json.loads(line) for line in result.stdout.splitlines()]
     recorded = [r for r in rows if r.get("recorded")]
-    assert len(rows) == 3 and len(recorded) == 1 and "set" not in recorded[0]
+    # Whole tables, own status, own status with the radio's receiver draws, and the recorded run.
+    assert [r.get("set") for r in rows if not r.get("recorded")] == [
+        None, ["allocators.daita.gossip=own_status"], ["allocators.daita.gossip=own_status", "radio.draws=receivers"]]
+    assert len(rows) == 4 and len(recorded) == 1 and "set" not in recorded[0]
     assert 0 < recorded[0]["recorded_share"] and recorded[0]["unrecorded_steps_per_s"] > 0

@@ -45,14 +45,18 @@ def gossiping() -> set[str]:
 def inproc_cases() -> list[Case]:
     """The in-process cases: every registered allocator at 40 robots (the gossiping ones with
     own-status gossip too), DAITA and RND at 100, every allocator at 1,000 and 10,000
-    (own-status gossip where it gossips: the whole table grows with N by what it is)."""
+    (own-status gossip where it gossips: the whole table grows with N by what it is), and
+    DAITA's own-status gossip at each size with the radio's ``receivers`` draws (the radio's
+    pair draws grow with the senders in range of each receiver)."""
     from aita_allocators.algorithms import available
 
     names, talking = sorted(available()), gossiping()
     own = {name: (f"allocators.{name}.gossip=own_status",) if name in talking else () for name in names}
+    by_receivers = (*own["daita"], "radio.draws=receivers")
     return [*((40, name, ()) for name in names), *((40, name, own[name]) for name in names if name in talking),
             (100, "daita", ()), (100, "rnd", ()),
-            *((robots, name, own[name]) for robots in LARGE_SWARMS for name in names)]
+            *((robots, name, own[name]) for robots in LARGE_SWARMS for name in names),
+            *((robots, "daita", by_receivers) for robots in (40, *LARGE_SWARMS))]
 
 
 def ros_cases(args: Any) -> list[tuple[int, str]]:

@@ -38,6 +38,9 @@ class Stream(IntEnum):
     RADIO_CAPACITY = 21
     REPORT_LOSS = 22
     REPLY_LOSS = 23
+    # ``radio.draws: receivers``: a receiver's losses as a count, and the packet it keeps.
+    RECEIVER_LOSS = 24
+    RECEIVER_PICK = 25
     WORLD = 30
     MODEL = 40
 
@@ -133,11 +136,16 @@ def other_key(other: int) -> np.uint64:
 
 
 @_nb.njit(cache=True, inline="always")
+def word_of(key: np.uint64, index: int) -> np.uint64:
+    """Draw ``index`` of a whole key as its 64 random bits (:func:`uniform_of` keeps 53)."""
+    return _mix_scalar(_mix_scalar(key ^ (_U64(index) * _K_INDEX)) + _GOLDEN)
+
+
+@_nb.njit(cache=True, inline="always")
 def uniform_of(key: np.uint64, index: int) -> float:
     """Draw ``index`` of a whole key, as a uniform in [0, 1). Branch-free, so a loop of
     these over many keys compiles to vector instructions."""
-    word = _mix_scalar(_mix_scalar(key ^ (_U64(index) * _K_INDEX)) + _GOLDEN)
-    return float(word >> _U64(11)) * (1.0 / 9007199254740992.0)
+    return float(word_of(key, index) >> _U64(11)) * (1.0 / 9007199254740992.0)
 
 
 @_nb.njit(cache=True, inline="always")

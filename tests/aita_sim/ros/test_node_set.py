@@ -93,11 +93,13 @@ def _bag_messages(bag: Path) -> dict[tuple[str, int], list[bytes]]:
     return out
 
 
-@pytest.mark.parametrize("allocator", ["daita", "psi"])
-def test_both_recorders_write_the_same_bytes(tmp_path: Path, allocator: str) -> None:
+@pytest.mark.parametrize("allocator, radio_draws", [("daita", "pairs"), ("psi", "pairs"), ("daita", "receivers")])
+def test_both_recorders_write_the_same_bytes(tmp_path: Path, allocator: str, radio_draws: str) -> None:
     """The ROS recorder (raw bytes from the nodes, statuses from their rows) and the in-process
-    recorder write byte for byte the same messages at the same stamps, on every topic."""
-    args = [*SHORT, "--allocator", allocator, "--set", "record.status_every=5", "--set", "record.snapshot_every=25"]
+    recorder write byte for byte the same messages at the same stamps, on every topic (and
+    the radio node draws as the in-process radio does, either way)."""
+    args = [*SHORT, "--allocator", allocator, "--set", "record.status_every=5", "--set", "record.snapshot_every=25",
+            "--set", f"radio.draws={radio_draws}"]
     ros = aita("run", "--engine", "ros", *args, "--out", str(tmp_path / "ros"))
     assert ros.returncode == 0, ros.stderr[-3000:]
     inproc = aita("run", "--engine", "inproc", *args, "--out", str(tmp_path / "inproc"))
