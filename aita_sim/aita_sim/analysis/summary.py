@@ -2,7 +2,9 @@
 
 Reads the bag once: demand and supply and radio counts (recorded every step), robot
 statuses (every ``record.status_every`` steps) and the last world snapshot (only that one
-is decoded).
+is decoded). Each type's messages are read as columns at once
+(:class:`aita_sim.recording.cdr_columns.ColumnReader`, from the bag's own definitions), not
+decoded one by one: a 60,000-step run's bag in 1.0 s instead of 2.6.
 """
 from __future__ import annotations
 
@@ -16,6 +18,7 @@ from rosbags.highlevel import AnyReader
 
 from aita_allocators import graph as topics
 from aita_allocators.core.vocabulary import FIRST_WORKING_STATE, N_STATES, N_TASKS
+from aita_sim.recording.cdr_columns import ColumnReader, UnsupportedLayout
 
 _STATUS = re.compile(r"^/robot_(\d+)/status$")
 
@@ -43,6 +46,20 @@ class RunSeries:
 
 
 _SUMMARY_TOPICS = {topics.DEMAND_SUPPLY, topics.RADIO_STATS, topics.SNAPSHOT, topics.NEST_VIEW}
+_RADIO_COUNTS = ("sent", "lost", "out_of_range", "dropped_capacity", "delivered")
+
+
+def _columns(reader: Any, msgtype: str, messages: list[bytes | memoryview]) -> Any:
+    """The fields of many messages of a type, by name, an array each: read as columns where
+    the fields the summary reads sit before the first sequence (every layout this platform
+    wrote), else decoded one message at a time."""
+    try:
+        return ColumnReader(reader.typestore, msgtype).read(messages)
+    except (UnsupportedLayout, ValueError):
+        decoded = [reader.deserialize(raw, msgtype) for raw in messages]
+        names = [name for name, _ in reader.typestore.fielddefs[msgtype][1]]
+        return {name: np.asarray([getattr(msg, name) for msg in decoded]) for name in names
+                if not hasattr(getattr(decoded[0], name), "__dataclass_fields__")}
 
 
 def read_series(bag: Path) -> RunSeries:
@@ -50,12 +67,9 @@ def read_series(bag: Path) -> RunSeries:
     bag = Path(bag)
     if not (bag / "metadata.yaml").is_file():
         raise BagError(f"{bag}: not a rosbag2 folder (no metadata.yaml)")
-    steps, demand, supply, processed = [], [], [], []
-    radio = {"sent": 0, "lost": 0, "out_of_range": 0, "dropped_capacity": 0, "delivered": 0}
-    beliefs: dict[int, list[np.ndarray]] = {}
-    doing: dict[int, list[tuple[int, int]]] = {}
-    radio_rows: list[list[int]] = []
-    nest: dict[int, np.ndarray] = {}
+    raws: dict[str, list[bytes | memoryview]] = {topics.DEMAND_SUPPLY: [], topics.RADIO_STATS: [], topics.NEST_VIEW: [],
+                                                 "status": []}
+    msgtypes: dict[str, str] = {}
     final: Any = None
     try:
         with AnyReader([bag]) as reader:
@@ -69,49 +83,60 @@ def read_series(bag: Path) -> RunSeries:
                     if last_snapshot is None or stamp >= last_snapshot[0]:
                         last_snapshot = (stamp, connection, raw)
                     continue
-                msg: Any = reader.deserialize(raw, connection.msgtype)
-                if topic == topics.DEMAND_SUPPLY:
-                    steps.append(msg.step)
-                    demand.append(np.asarray(msg.demand, np.float64))
-                    supply.append(np.asarray(msg.supply, np.float64))
-                    processed.append(msg.processed)
-                elif topic == topics.RADIO_STATS:
-                    for key in radio:
-                        radio[key] += int(getattr(msg, key))
-                    radio_rows.append([msg.step] + [int(getattr(msg, key)) for key in radio])
-                elif topic == topics.NEST_VIEW:
-                    nest[msg.step] = np.asarray(msg.demand, np.float64)
-                elif _STATUS.match(topic):
-                    beliefs.setdefault(msg.step, []).append(np.asarray(msg.demand_belief, np.float64))
-                    doing.setdefault(msg.step, []).append((int(msg.task), int(msg.state)))
+                kind = topic if topic in raws else "status"
+                raws[kind].append(raw)
+                msgtypes[kind] = connection.msgtype
+            # Each type's messages read at once, in the order the bag holds them.
+            columns = {kind: _columns(reader, msgtypes[kind], messages) for kind, messages in raws.items() if messages}
             if last_snapshot is not None:
                 final = reader.deserialize(last_snapshot[2], last_snapshot[1].msgtype)
     except BagError:
         raise
     except Exception as error:  # noqa: BLE001 - rosbags raises many kinds for broken files
         raise BagError(f"{bag}: cannot read the bag: {error}") from None
-    if not steps:
+    if topics.DEMAND_SUPPLY not in columns:
         raise BagError(f"{bag}: no {topics.DEMAND_SUPPLY} messages: not a run of this platform")
+    ds = columns[topics.DEMAND_SUPPLY]
+    steps = ds["step"].astype(np.int64)
     order = np.argsort(steps, kind="stable")
-    steps_a = np.asarray(steps)[order]
-    demand_a, supply_a = np.asarray(demand)[order], np.asarray(supply)[order]
+    steps_a = steps[order]
+    demand_a, supply_a = ds["demand"].astype(np.float64)[order], ds["supply"].astype(np.float64)[order]
     truth = {int(s): d for s, d in zip(steps_a, demand_a)}
-    status_steps = np.array(sorted(s for s in beliefs if s in truth), np.int64)
+    radio = dict.fromkeys(_RADIO_COUNTS, 0)
+    radio_rows = np.zeros((0, 6), np.int64)
+    if topics.RADIO_STATS in columns:
+        counts = columns[topics.RADIO_STATS]
+        radio = {key: int(counts[key].astype(np.int64).sum()) for key in _RADIO_COUNTS}
+        radio_rows = np.stack([counts[key].astype(np.int64) for key in ("step", *_RADIO_COUNTS)], axis=1)
+        radio_rows = radio_rows[np.lexsort(radio_rows.T[::-1])]  # sorted as rows: by step, then the counts
+    nest: dict[int, np.ndarray] = {}
+    if topics.NEST_VIEW in columns:
+        view = columns[topics.NEST_VIEW]
+        nest = {int(s): d for s, d in zip(view["step"].tolist(), view["demand"].astype(np.float64))}
+    statuses = columns.get("status")
+    status_of = statuses["step"].astype(np.int64) if statuses is not None else np.zeros(0, np.int64)
+    status_steps = np.array(sorted(s for s in set(status_of.tolist()) if s in truth), np.int64)
     errors = []
-    for s in status_steps:
-        rows = np.abs(np.asarray(beliefs[s]) - truth[int(s)]).sum(axis=1)
-        rows = rows[~np.isnan(rows)]
-        errors.append(rows.mean() if rows.size else np.nan)
-    nest_steps = sorted(s for s in nest if s in truth)
     labour_task = np.zeros((status_steps.size, 1 + N_TASKS))
     labour_state = np.zeros((status_steps.size, N_STATES))
-    for row, s in enumerate(status_steps):
-        for task, state in doing[int(s)]:
-            working = state >= FIRST_WORKING_STATE and task >= 0
-            labour_task[row, task + 1 if working else 0] += 1
-            labour_state[row, state] += 1
-    radio_steps = np.asarray(sorted(radio_rows), np.float64).reshape(-1, 6)
-    return RunSeries(steps=steps_a, demand=demand_a, supply=supply_a, processed=np.asarray(processed)[order],
+    if statuses is not None and status_steps.size:
+        by_step = np.argsort(status_of, kind="stable")  # each step's statuses in the bag's order
+        bounds = np.searchsorted(status_of[by_step], status_steps, side="left"), \
+            np.searchsorted(status_of[by_step], status_steps, side="right")
+        belief = statuses["demand_belief"].astype(np.float64)
+        for s, lo, hi in zip(status_steps.tolist(), *bounds):
+            rows = np.abs(belief[by_step[lo:hi]] - truth[s]).sum(axis=1)
+            rows = rows[~np.isnan(rows)]
+            errors.append(rows.mean() if rows.size else np.nan)
+        counted = np.isin(status_of, status_steps)
+        row_of = np.searchsorted(status_steps, status_of[counted])
+        task, state = statuses["task"].astype(np.int64)[counted], statuses["state"].astype(np.int64)[counted]
+        working = (state >= FIRST_WORKING_STATE) & (task >= 0)
+        np.add.at(labour_task, (row_of, np.where(working, task + 1, 0)), 1)
+        np.add.at(labour_state, (row_of, state), 1)
+    nest_steps = sorted(s for s in nest if s in truth)
+    radio_steps = radio_rows.astype(np.float64).reshape(-1, 6)
+    return RunSeries(steps=steps_a, demand=demand_a, supply=supply_a, processed=ds["processed"].astype(np.int64)[order],
                      radio=radio, status_steps=status_steps, belief_error=np.asarray(errors),
                      nest_error=np.asarray([np.abs(nest[s] - truth[s]).sum() for s in nest_steps]), final=final,
                      labour_task=labour_task, labour_state=labour_state, radio_steps=radio_steps)

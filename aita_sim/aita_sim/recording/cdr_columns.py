@@ -69,6 +69,46 @@ def leaves(store: Any, typename: str, prefix: str = "") -> list[Leaf]:
     return out
 
 
+def fixed_row(flat: list[Leaf]) -> np.dtype[Any]:
+    """The structured dtype of a message's bytes up to its first sequence: the CDR header,
+    then each leaf at its aligned offset. Those leaves sit at the same offsets in every
+    message of the type, one such row per message."""
+    offsets, pos = [], 0
+    for leaf in flat:
+        if leaf.sequence:
+            break
+        pos = _aligned(pos, leaf.dtype.itemsize)
+        offsets.append(pos)
+        pos += leaf.count * leaf.dtype.itemsize
+    fixed = flat[:len(offsets)]
+    formats = [(leaf.dtype, (leaf.count,)) if leaf.count > 1 else leaf.dtype for leaf in fixed]
+    return np.dtype({"names": ["header"] + [leaf.name for leaf in fixed], "formats": [(np.uint8, 4), *formats],
+                     "offsets": [0] + [4 + at for at in offsets], "itemsize": 4 + pos})
+
+
+class ColumnReader:
+    """Reads many messages of one type back into columns: the leaves before the first
+    sequence, for every message at once (what a bag's reader needs of a run's per-step
+    messages and statuses, ~0.3 us a message against ~15 through the per-message decoder).
+    The layout comes from the definitions given (a bag's own, so older layouts read)."""
+
+    def __init__(self, store: Any, typename: str) -> None:
+        self.typename = typename
+        self.row = fixed_row(leaves(store, typename))
+
+    def read(self, messages: list[bytes | memoryview]) -> np.ndarray:
+        """The fixed leaves of every message (little-endian CDR), a structured array [n]."""
+        size = self.row.itemsize
+        joined = b"".join(bytes(message[:size]) if isinstance(message, memoryview) else message[:size]
+                          for message in messages)
+        if len(joined) != size * len(messages):
+            raise ValueError(f"{self.typename}: a message shorter than its {size} bytes of fixed fields")
+        rows = np.frombuffer(joined, self.row)
+        if len(rows) and not (rows["header"][:, 1] == _HEADER[1]).all():
+            raise ValueError(f"{self.typename}: a message not in little-endian CDR")
+        return rows
+
+
 def _dtype(typename: str, path: str, base: str) -> np.dtype[Any]:
     if base not in _DTYPES:
         raise UnsupportedLayout(f"{typename}.{path}: {base} is not written")
@@ -85,21 +125,9 @@ class ColumnSerializer:
     def __init__(self, store: Any, typename: str) -> None:
         self.typename = typename
         self.leaves = leaves(store, typename)
-        # The leaves before the first sequence sit at the same offsets in every message: one
-        # structured row per message holds them and the header, filled a field at a time.
-        offsets, pos = [], 0
-        for leaf in self.leaves:
-            if leaf.sequence:
-                break
-            pos = _aligned(pos, leaf.dtype.itemsize)
-            offsets.append(pos)
-            pos += leaf.count * leaf.dtype.itemsize
-        self._fixed = self.leaves[:len(offsets)]
-        self._tail = self.leaves[len(offsets):]
-        formats = [(leaf.dtype, (leaf.count,)) if leaf.count > 1 else leaf.dtype for leaf in self._fixed]
-        self._row = np.dtype({"names": ["header"] + [leaf.name for leaf in self._fixed],
-                              "formats": [(np.uint8, 4), *formats],
-                              "offsets": [0] + [4 + at for at in offsets], "itemsize": 4 + pos})
+        self._row = fixed_row(self.leaves)
+        self._fixed = self.leaves[:len(self._row.names or ()) - 1]
+        self._tail = self.leaves[len(self._fixed):]
 
     def serialize(self, n: int, values: Mapping[str, Any],
                   lengths: Mapping[str, np.ndarray] | None = None) -> list[memoryview]:

@@ -66,6 +66,36 @@ def test_metrics_of_a_synthetic_bag(tmp_path: Path) -> None:
     assert json.loads((tmp_path / "m" / "summary.json").read_text()) == summary
 
 
+def test_the_series_read_as_columns_are_those_decoded_message_by_message(tmp_path: Path, experiment,
+                                                                        monkeypatch) -> None:
+    """A run's bag (CAITA: the nest's view too) and the synthetic one (rclpy's bytes): the
+    series the summary reads, by columns and, where columns cannot be read, one message at
+    a time, are the same arrays."""
+    from aita_sim import run_folder
+    from aita_sim.analysis import summary
+    from aita_sim.engine import inproc
+    from aita_sim.recording.cdr_columns import ColumnReader
+
+    exp = experiment("run.robots=10", "run.max_steps=300", "run.target_processed=null", "record.status_every=7",
+                     allocator="caita")
+    bags = [run_folder.prepare(tmp_path / "run", exp), synthetic_bag(tmp_path / "synthetic")]
+    inproc.run(exp, bags[0], progress=False)
+    by_columns = [summary.read_series(bag) for bag in bags]
+
+    def refuse(self: ColumnReader, messages: list[bytes]) -> None:
+        raise ValueError("read them one at a time")
+
+    monkeypatch.setattr(ColumnReader, "read", refuse)
+    one_by_one = [summary.read_series(bag) for bag in bags]
+    for a, b in zip(by_columns, one_by_one):
+        assert a.radio == b.radio and a.status_steps.size > 0
+        for name in ("steps", "demand", "supply", "processed", "status_steps", "belief_error", "nest_error",
+                     "labour_task", "labour_state", "radio_steps"):
+            x, y = getattr(a, name), getattr(b, name)
+            assert x.dtype == y.dtype and x.shape == y.shape and np.array_equal(x, y, equal_nan=True), name
+    assert by_columns[0].nest_error.size > 0
+
+
 def test_metrics_of_a_real_run_equal_its_summary(tmp_path: Path, experiment) -> None:
     from aita_sim import run_folder
     from aita_sim.engine import inproc

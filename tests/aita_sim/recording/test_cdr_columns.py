@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from aita_sim.recording.cdr import _store
-from aita_sim.recording.cdr_columns import ColumnSerializer, Leaf, UnsupportedLayout, leaves
+from aita_sim.recording.cdr_columns import ColumnReader, ColumnSerializer, Leaf, UnsupportedLayout, leaves
 
 # Types of the bags (the per-step ones, the statuses) and two with sequences of every element
 # size after shorter ones (the alignment that an empty sequence skips).
@@ -100,3 +100,39 @@ def test_one_value_serves_every_message_and_a_wrong_length_names_the_field(store
 def test_strings_are_refused_when_the_layout_is_made(store: Any) -> None:
     with pytest.raises(UnsupportedLayout, match="string"):
         leaves(store, "std_msgs/msg/String")
+
+
+@settings(max_examples=15, deadline=None)
+@given(typename=st.sampled_from(TYPES), n=st.integers(1, 12), seed=st.integers(0, 2**32 - 1))
+def test_the_reader_gives_back_each_fixed_field_of_rosbags_bytes(store: Any, typename: str, n: int, seed: int) -> None:
+    """Messages rosbags serialised (sequences of random lengths after the fixed fields) read
+    back as columns: every field before the first sequence, every message."""
+    rng = np.random.default_rng(seed)
+    flat, bools = leaves(store, typename), _bools(store, typename)
+    reader = ColumnReader(store, typename)
+    fixed = (reader.row.names or ())[1:]
+    assert list(fixed) == [leaf.name for leaf in flat[:len(fixed)]]
+    assert not any(leaf.sequence for leaf in flat[:len(fixed)])
+    messages, expected = [], []
+    for _ in range(n):
+        values = {leaf.name: _random(leaf, int(rng.integers(0, 4)) if leaf.sequence else leaf.count, rng,
+                                     leaf.name in bools) for leaf in flat}
+        values = {name: (v if next(leaf for leaf in flat if leaf.name == name).sequence or v.shape[0] > 1 else v[0])
+                  for name, v in values.items()}
+        messages.append(bytes(store.serialize_cdr(_message(store, typename, values), typename)))
+        expected.append(values)
+    rows = reader.read(messages)
+    for name in fixed:
+        wanted = np.array([values[name] for values in expected]).reshape(rows[name].shape)
+        np.testing.assert_array_equal(rows[name], wanted)
+
+
+def test_the_reader_refuses_short_and_big_endian_messages(store: Any) -> None:
+    reader = ColumnReader(store, "aita_msgs/msg/RadioStats")
+    size = reader.row.itemsize
+    good = bytes([0, 1, 0, 0]) + bytes(size - 4)
+    assert reader.read([good, good]).shape == (2,)
+    with pytest.raises(ValueError, match="shorter than"):
+        reader.read([good, good[:-1]])
+    with pytest.raises(ValueError, match="little-endian"):
+        reader.read([bytes([0, 0, 0, 0]) + bytes(size - 4)])
