@@ -73,6 +73,12 @@ if ! fresh kernels "$src_hash"; then
     say "sources changed: clearing numba's cached kernels"
     find "$root/aita_allocators" "$root/aita_sim" -path '*/__pycache__/*' \( -name '*.nbi' -o -name '*.nbc' \) -delete
   fi
+  # Compiled once here, not by the first runs (a node set's first run of an allocator would
+  # compile in each of its processes before its first step). Runs stay correct without it.
+  say "compiling the kernels: every allocator a few steps in-process and as a node set"
+  if ! "$venv/bin/python" -m aita_tools.warm_caches; then
+    say "compiling ahead failed (the first runs compile instead)"
+  fi
   stamp kernels "$src_hash"
 fi
 
