@@ -256,6 +256,22 @@ def _grid(senders: np.ndarray, positions: np.ndarray, cell: float,
 
 
 @nb.njit(cache=True)
+def _in_order(senders: np.ndarray, positions: np.ndarray, order: np.ndarray,
+              n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The senders in the grid's ``order``: their x, y, row and robot id, and by robot id
+    how many rows it sends (a robot does not hear its own)."""
+    m = senders.shape[0]
+    sx, sy, srow, sid = np.empty(m), np.empty(m), np.empty(m, np.int64), np.empty(m, np.int64)
+    sent_by = np.zeros(n, np.int64)
+    for k in range(m):
+        row = order[k]
+        s = senders[row]
+        sx[k], sy[k], srow[k], sid[k] = positions[s, 0], positions[s, 1], row, s
+        sent_by[s] += 1
+    return sx, sy, srow, sid, sent_by
+
+
+@nb.njit(cache=True)
 def _broadcast_by_cells(seed_key: np.uint64, step: int, senders: np.ndarray, receivers: np.ndarray,
                         positions: np.ndarray, range2: float, p_noise: float, n: int,
                         cell: float) -> tuple[np.ndarray, np.ndarray]:
@@ -267,16 +283,11 @@ def _broadcast_by_cells(seed_key: np.uint64, step: int, senders: np.ndarray, rec
     tally = np.zeros(5, np.int64)
     m = senders.shape[0]
     x0, y0, cell, gx, gy, start, order = _grid(senders, positions, cell, np.arange(m))
-    sx, sy, srow, sid = np.empty(m), np.empty(m), np.empty(m, np.int64), np.empty(m, np.int64)
+    sx, sy, srow, sid, sent_by = _in_order(senders, positions, order, n)
     loss_key, priority_key = np.empty(m, np.uint64), np.empty(m, np.uint64)
     loss_base, priority_base = stream_key(seed_key, _LOSS, step), stream_key(seed_key, _CAPACITY, step)
-    sent_by = np.zeros(n, np.int64)  # rows each robot sends (it does not hear its own)
     for k in range(m):
-        row = order[k]
-        s = senders[row]
-        sx[k], sy[k], srow[k], sid[k] = positions[s, 0], positions[s, 1], row, s
-        loss_key[k], priority_key[k] = loss_base ^ robot_key(s), priority_base ^ robot_key(s)
-        sent_by[s] += 1
+        loss_key[k], priority_key[k] = loss_base ^ robot_key(sid[k]), priority_base ^ robot_key(sid[k])
     reach = int(np.ceil(np.sqrt(range2) / cell))  # cells a range spans
     priority = np.empty(m)
     for r in receivers:
@@ -332,13 +343,7 @@ def _deliver_by_receivers(seed_key: np.uint64, step: int, senders: np.ndarray, r
     # The senders by cell, by robot id within a cell.
     x0, y0, cell, gx, gy, start, order = _grid(senders, positions, comm_range / _CELLS_PER_RANGE * (1.0 + 1e-6) + 1e-9,
                                                np.argsort(senders, kind="mergesort"))
-    sx, sy, srow, sid = np.empty(m), np.empty(m), np.empty(m, np.int64), np.empty(m, np.int64)
-    sent_by = np.zeros(n, np.int64)
-    for k in range(m):
-        row = order[k]
-        s = senders[row]
-        sx[k], sy[k], srow[k], sid[k] = positions[s, 0], positions[s, 1], row, s
-        sent_by[s] += 1
+    sx, sy, srow, sid, sent_by = _in_order(senders, positions, order, n)
     range2 = comm_range * comm_range
     reach = int(np.ceil(comm_range / cell))
     # A coin is lost when its 32 bits fall below this: p_noise to 2^-32 (1 loses every coin).

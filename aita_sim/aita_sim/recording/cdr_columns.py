@@ -99,8 +99,7 @@ class ColumnReader:
     def read(self, messages: list[bytes | memoryview]) -> np.ndarray:
         """The fixed leaves of every message (little-endian CDR), a structured array [n]."""
         size = self.row.itemsize
-        joined = b"".join(bytes(message[:size]) if isinstance(message, memoryview) else message[:size]
-                          for message in messages)
+        joined = b"".join(message[:size] for message in messages)
         if len(joined) != size * len(messages):
             raise ValueError(f"{self.typename}: a message shorter than its {size} bytes of fixed fields")
         rows = np.frombuffer(joined, self.row)
