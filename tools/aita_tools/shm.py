@@ -36,8 +36,11 @@ def clean_shm(before: set[str]) -> list[str]:
     """Remove Fast DDS shared-memory files this run created that nobody holds any more
     (left behind when a process was killed)."""
     removed = []
+    # Listed before the holders are looked for: a file another run creates while /proc is read
+    # (its creator already holds it) is then no candidate, rather than unheld by the time seen.
+    candidates = shm_files() - before
     held = held_shm_files()
-    for name in sorted(shm_files() - before - held):
+    for name in sorted(candidates - held):
         try:
             os.unlink(f"/dev/shm/{name}")
             removed.append(name)
