@@ -56,15 +56,16 @@ class NodeSet:
     logs: dict[str, Path] = field(default_factory=dict)
     remote: set[str] = field(default_factory=set)  # names of processes on other hosts
 
-    def launch(self, name: str, executable: str, *args: str) -> None:
+    def launch(self, name: str, executable: str, *args: str, env: dict[str, str] | None = None) -> None:
         """Start one node process; its output goes to logs/NAME.log (the world's stdout is
-        read by the launcher, and its stdin carries the launcher's acknowledgements)."""
+        read by the launcher, and its stdin carries the launcher's acknowledgements); ``env``
+        adds to the environment it inherits."""
         log = self.log_dir / f"{name}.log"
         self.logs[name] = log
         handle = log.open("ab")
         world = name == "world"
         try:
-            self.processes[name] = spawn_node(executable, ["--config", str(self.config), *args, *self.ros_args],
+            self.processes[name] = spawn_node(executable, ["--config", str(self.config), *args, *self.ros_args], env,
                                               stdout=subprocess.PIPE if world else handle, stderr=handle,
                                               stdin=subprocess.PIPE if world else subprocess.DEVNULL)
         except FileNotFoundError as error:
@@ -88,6 +89,12 @@ class NodeSet:
         self.remote.add(name)
         folder = self.log_dir.parent / REJECTED_DIR
         threading.Thread(target=_collect_rejections, args=(process, folder, f"{host.name}-{name}"), daemon=True).start()
+
+    def respawn_nest(self) -> None:
+        """Start a nest in place of one that was killed, talking UDP only
+        (:func:`aita_allocators.ros.dds.without_shared_memory`: a newcomer on the dead nest's
+        shared-memory port can be left unheard by the writers that knew the old one)."""
+        self.launch("nest", NEST_NODE, env={dds.UDP_ONLY_VARIABLE: "1"})
 
     def tell_world(self, line: str) -> None:
         """One line on the world's stdin."""
@@ -272,7 +279,7 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
                 break  # asked to stop: below, every process is stopped and nothing respawned
             if exp.ros.respawn_nest and not nest_down and nodes.processes["nest"].poll() is not None:
                 print(f"nest died (exit code {nodes.processes['nest'].returncode}), respawning it", file=sys.stderr)
-                nodes.launch("nest", NEST_NODE)
+                nodes.respawn_nest()
             try:
                 raw = lines.get(timeout=0.2)
             except queue.Empty:
@@ -312,7 +319,7 @@ def run_ros(exp: Any, out: Path, progress: bool = True, timings: dict[str, float
                 nest_down = True
                 nodes.tell_world(control.NEST_KILLED)
             elif isinstance(event, control.NestTransition):
-                nodes.launch("nest", NEST_NODE)
+                nodes.respawn_nest()
                 nest_down = False
                 nodes.tell_world(control.NEST_RESPAWNED)
             elif isinstance(event, control.Finished):

@@ -29,14 +29,16 @@ def spawn_python(args: Sequence[str], env: Mapping[str, str] | None = None, **po
     )
 
 
-def spawn_node(executable: str, args: Sequence[str], **popen: Any) -> subprocess.Popen[bytes]:
+def spawn_node(executable: str, args: Sequence[str], env: Mapping[str, str] | None = None,
+               **popen: Any) -> subprocess.Popen[bytes]:
     """Start a node by its entry point (``world_node``, ``robot_node`` ...: the console scripts
     the packages install beside this interpreter, as ``ros2 run`` would), unbuffered, as a child
-    that dies with us. Raises FileNotFoundError when the entry point is not installed."""
+    that dies with us; ``env`` adds to (or overrides) our environment. Raises FileNotFoundError
+    when the entry point is not installed."""
     path = Path(sys.executable).with_name(executable)
     if not path.is_file():
         raise FileNotFoundError(f"{path}: the node executable is not installed (run bash tools/setup.sh)")
-    return subprocess.Popen([str(path), *args], env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    return subprocess.Popen([str(path), *args], env={**os.environ, "PYTHONUNBUFFERED": "1", **(env or {})},
                             preexec_fn=_die_with_parent, **popen)
 
 

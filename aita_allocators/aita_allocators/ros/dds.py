@@ -12,15 +12,24 @@ address), and points ``AITA_DDS_PROFILE`` at it.
 from __future__ import annotations
 
 import fcntl
+import hashlib
 import os
 import tempfile
+import xml.etree.ElementTree as ElementTree
 from collections.abc import MutableMapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TextIO
 
 PROFILE_FILE = Path(__file__).with_name("fastdds_localhost.xml")
+_PROFILES_NAMESPACE = "http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"
 PROFILE_VARIABLE = "AITA_DDS_PROFILE"
+# Set (to 1) for a process that replaces one killed on this host: it gets its profile without
+# shared memory (:func:`without_shared_memory`).
+UDP_ONLY_VARIABLE = "AITA_DDS_UDP_ONLY"
+_DERIVED_DIR = Path(tempfile.gettempdir()) / "aita-dds-profiles"
+# The participants one host's UDP discovery probes for under rmw_fastrtps's LOCALHOST range.
+LOCALHOST_PEERS_RANGE = 32
 # Fast DDS maps a domain to UDP ports; ids above 232 overflow the port range.
 DOMAIN_RANGE = range(1, 233)
 _LOCK_DIR = Path(tempfile.gettempdir()) / "aita-ros-domains"
@@ -69,17 +78,32 @@ def contain(env: MutableMapping[str, str] | None = None) -> Containment:
     # Peers come from the profile only, never from the user's environment.
     env.pop("ROS_STATIC_PEERS", None)
     hosts = env.get(PROFILE_VARIABLE, "").strip()
-    if hosts:
-        # The middleware takes the profile as it is (no ROS discovery range on top of it).
-        env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SYSTEM_DEFAULT"
-        env["FASTRTPS_DEFAULT_PROFILES_FILE"] = env["FASTDDS_DEFAULT_PROFILES_FILE"] = hosts
-        env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
-        return Containment(domain_id=domain, localhost_only=False, profile=Path(hosts), claim=claim)
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    env["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(PROFILE_FILE)
-    env["FASTDDS_DEFAULT_PROFILES_FILE"] = str(PROFILE_FILE)
+    profile = Path(hosts) if hosts else PROFILE_FILE
+    udp_only = env.get(UDP_ONLY_VARIABLE, "").strip() == "1"
+    if udp_only:
+        # rmw_fastrtps's LOCALHOST range adds a shared-memory transport of its own to any
+        # profile: this process takes its profile as it is, which already keeps DDS on loopback
+        # (no builtin transports, UDP and discovery on 127.0.0.1), with rmw's peer range.
+        profile = _udp_only(profile, None if hosts else LOCALHOST_PEERS_RANGE)
+    # The middleware takes a hosts profile as it is (no ROS discovery range on top of it).
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SYSTEM_DEFAULT" if hosts or udp_only else "LOCALHOST"
+    env["FASTRTPS_DEFAULT_PROFILES_FILE"] = env["FASTDDS_DEFAULT_PROFILES_FILE"] = str(profile)
     env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
-    return Containment(domain_id=domain, localhost_only=True, profile=PROFILE_FILE, claim=claim)
+    return Containment(domain_id=domain, localhost_only=not hosts, profile=profile, claim=claim)
+
+
+def _udp_only(profile: Path, peers_range: int | None) -> Path:
+    """A file holding ``profile`` without shared memory, named by its content (so processes
+    deriving the same profile at once write the same file), written whole or not at all."""
+    text = without_shared_memory(profile.read_text(), peers_range)
+    digest = hashlib.sha256(text.encode()).hexdigest()[:16]
+    _DERIVED_DIR.mkdir(parents=True, exist_ok=True)
+    path = _DERIVED_DIR / f"{profile.stem}-udp-{digest}.xml"
+    if not path.exists():
+        scratch = path.with_suffix(f".{os.getpid()}.tmp")
+        scratch.write_text(text)
+        scratch.replace(path)
+    return path
 
 
 def _locator(address: str, indent: str) -> str:
@@ -134,3 +158,37 @@ def hosts_profile(own: str, hosts: Sequence[str], max_processes: int) -> str:
   </profiles>
 </dds>
 """
+
+
+def without_shared_memory(profile: str, peers_range: int | None = None) -> str:
+    """The Fast DDS profile ``profile`` (XML text) with its shared-memory transports taken out:
+    the participant talks over its UDP transports only. ``peers_range`` sets the UDP
+    transports' ``maxInitialPeersRange`` where the profile leaves it to Fast DDS.
+
+    For a process that replaces one killed on this host (the respawned nest). Fast DDS 2.14
+    gives the newcomer the dead process's shared-memory port, and when that port fails its
+    health check it is removed and created anew while the live writers may keep the old segment
+    mapped and push into it, heard by nobody; over UDP a port is a socket, the kernel's to hand on.
+    """
+    ElementTree.register_namespace("", _PROFILES_NAMESPACE)
+    root = ElementTree.fromstring(profile)
+    ns = {"p": _PROFILES_NAMESPACE}
+    shared: set[str] = set()
+    for descriptors in root.iterfind(".//p:transport_descriptors", ns):
+        for descriptor in list(descriptors):
+            kind = (descriptor.findtext("p:type", "", ns) or "").strip()
+            if kind == "SHM":
+                shared.add((descriptor.findtext("p:transport_id", "", ns) or "").strip())
+                descriptors.remove(descriptor)
+            elif kind == "UDPv4" and peers_range is not None and descriptor.find("p:maxInitialPeersRange", ns) is None:
+                # Fast DDS wants it right after the type.
+                kind_element = descriptor.find("p:type", ns)
+                element = ElementTree.Element(f"{{{_PROFILES_NAMESPACE}}}maxInitialPeersRange")
+                element.text, element.tail = str(peers_range), kind_element.tail if kind_element is not None else None
+                descriptor.insert(list(descriptor).index(kind_element) + 1 if kind_element is not None else 0, element)
+    for transports in root.iterfind(".//p:userTransports", ns):
+        for transport in list(transports):
+            if (transport.text or "").strip() in shared:
+                transports.remove(transport)
+    return ('<?xml version="1.0" encoding="UTF-8"?>\n<!-- Written by aita_allocators.ros.dds.without_shared_memory: '
+            'the profile of the run, UDP only. -->\n' + ElementTree.tostring(root, encoding="unicode") + "\n")

@@ -70,6 +70,51 @@ def test_a_hosts_profile_names_the_hosts_addresses_and_nothing_else() -> None:
     assert "<maxInitialPeersRange>24</maxInitialPeersRange>" in text
 
 
+def _transports(text: str) -> dict[str, dict[str, list[str]]]:
+    """Per transport descriptor of a profile: its children's texts by tag."""
+    import xml.etree.ElementTree as ET
+
+    out: dict[str, dict[str, list[str]]] = {}
+    for descriptor in ET.fromstring(text).iter():
+        if descriptor.tag.endswith("}transport_descriptor"):
+            fields: dict[str, list[str]] = {}
+            for child in descriptor.iter():
+                fields.setdefault(child.tag.split("}")[1], []).append((child.text or "").strip())
+            out[fields["transport_id"][0]] = fields
+    return out
+
+
+def test_a_replacement_process_gets_the_loopback_profile_without_shared_memory() -> None:
+    env = {"ROS_DOMAIN_ID": "5", dds.UDP_ONLY_VARIABLE: "1"}
+    result = dds.contain(env)
+    text = Path(env["FASTRTPS_DEFAULT_PROFILES_FILE"]).read_text()
+    assert result.profile == Path(env["FASTDDS_DEFAULT_PROFILES_FILE"]) and result.localhost_only
+    # rmw's LOCALHOST range would add shared memory again: the profile is taken as it is.
+    assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SYSTEM_DEFAULT"
+    transports = _transports(text)
+    assert list(transports) == ["aita_udp_loopback"]
+    assert transports["aita_udp_loopback"]["address"] == ["127.0.0.1"]
+    assert transports["aita_udp_loopback"]["maxInitialPeersRange"] == [str(dds.LOCALHOST_PEERS_RANGE)]
+    assert "aita_shm" not in text and "<type>SHM</type>" not in text
+    # Everything else of the loopback profile stays: no builtin transports, discovery on 127.0.0.1.
+    assert "<useBuiltinTransports>false</useBuiltinTransports>" in text
+    assert text.count("<address>127.0.0.1</address>") == dds.PROFILE_FILE.read_text().count(
+        "<address>127.0.0.1</address>")
+
+
+def test_a_replacement_process_across_hosts_keeps_its_hosts_profile_but_shared_memory(tmp_path: Path) -> None:
+    hosts = tmp_path / "self.xml"
+    hosts.write_text(dds.hosts_profile("10.0.0.1", ["10.0.0.1", "10.0.0.2"], 24))
+    env = {"ROS_DOMAIN_ID": "5", dds.PROFILE_VARIABLE: str(hosts), dds.UDP_ONLY_VARIABLE: "1"}
+    result = dds.contain(env)
+    text = Path(env["FASTRTPS_DEFAULT_PROFILES_FILE"]).read_text()
+    assert not result.localhost_only and env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SYSTEM_DEFAULT"
+    transports = _transports(text)
+    assert list(transports) == ["aita_udp_hosts"]
+    assert transports["aita_udp_hosts"]["maxInitialPeersRange"] == ["24"]  # the hosts' own, not replaced
+    assert transports["aita_udp_hosts"]["address"] == ["10.0.0.1"]
+
+
 NODE = textwrap.dedent("""
     import sys, time
     import rclpy
@@ -131,6 +176,44 @@ def test_a_running_node_listens_on_loopback_only() -> None:
     assert locators, bindings
     assert all(address == "127.0.0.1" for address, _ in locators), bindings
     assert not [(a, p) for a, p in bindings if a not in ("127.0.0.1", "0.0.0.0") and base <= p < base + 250]
+
+
+def test_a_replacement_node_maps_no_shared_memory_and_binds_loopback_only() -> None:
+    """What a respawned nest gets: no Fast DDS file in /dev/shm mapped or open, and every UDP
+    socket (the ephemeral send sockets too) on 127.0.0.1."""
+    probe = textwrap.dedent("""
+        import os, sys
+        from aita_allocators.ros import dds
+        os.environ[dds.UDP_ONLY_VARIABLE] = "1"
+        dds.contain()
+        import rclpy
+        from std_msgs.msg import String
+        rclpy.init()
+        node = rclpy.create_node("replacement_probe")
+        pub = node.create_publisher(String, "probe", 10)
+        heard = []
+        sub = node.create_subscription(String, "probe", heard.append, 10)
+        while not heard:  # its own sample back: the transports are in use
+            pub.publish(String(data="x"))
+            rclpy.spin_once(node, timeout_sec=0.1)
+        print("ready", flush=True)
+        sys.stdin.readline()
+        rclpy.shutdown()
+    """)
+    process = subprocess.Popen([sys.executable, "-c", probe], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                               text=True)
+    try:
+        assert process.stdout is not None and process.stdout.readline().strip() == "ready"
+        maps = Path(f"/proc/{process.pid}/maps").read_text()
+        opened = [os.readlink(fd) for fd in Path(f"/proc/{process.pid}/fd").iterdir()]
+        bindings = _udp_bindings(process.pid)
+    finally:
+        assert process.stdin is not None
+        process.stdin.close()
+        process.wait(timeout=30)
+    assert "/dev/shm/fastrtps" not in maps and "/dev/shm/fastdds" not in maps
+    assert not [target for target in opened if target.startswith("/dev/shm/")]
+    assert bindings and {address for address, _ in bindings} == {"127.0.0.1"}, bindings
 
 
 @pytest.mark.skipif(shutil.which("strace") is None, reason="strace is not installed")
