@@ -10,6 +10,7 @@ from __future__ import annotations
 import collections
 import os
 import sys
+import time
 from typing import Any
 
 from rclpy.node import Node
@@ -72,6 +73,9 @@ class NestNode(Node):
         aita = getattr(exp.allocator_params, "aita", None)
         self.potential_max = potential_ceiling(aita) if aita is not None else 3
         self._timer = self.create_timer(0.05, self._tick)
+        # A nest that cannot announce itself holds the run: after ros.step_timeout_s it says why.
+        self.waiting_since = time.perf_counter()
+        self.wait_reported = False
         fix_parameters(self, self.rejected)
 
     def _tick(self) -> None:
@@ -82,12 +86,20 @@ class NestNode(Node):
                                              self.key, self.rejected, raw=True)
         # Announced once its own reader hears the world too (a reader matched after the first
         # step went out would start at the second), and every robot's client found the service.
-        if not self.hears_steps or (self.step_sub is not None and self.step_sub.get_publisher_count() >= 1
-                and self.count_clients(graph.REPORT_SERVICE) >= self.clients_needed):
+        clients = self.count_clients(graph.REPORT_SERVICE)
+        world_heard = self.step_sub is not None and self.step_sub.get_publisher_count() >= 1
+        if not self.hears_steps or (world_heard and clients >= self.clients_needed):
             self._announce()
             self._timer.cancel()
             # Announce again every second: a flood on /nest/ready must not hide this nest for good.
             self.create_timer(1.0, self._announce)
+        elif not self.wait_reported and time.perf_counter() - self.waiting_since > self.exp.ros.step_timeout_s:
+            self.wait_reported = True
+            self.get_logger().warn(
+                f"not announced after {self.exp.ros.step_timeout_s:.0f} s: readers of its counts "
+                f"{self.stats_pub.get_subscription_count()} (needs 1), of its view "
+                f"{self.view_pub.get_subscription_count()} (needs {min(1, self.clients_needed)}), "
+                f"sensing {'heard' if world_heard else 'not heard'}, report clients {clients} of {self.clients_needed}")
 
     def _announce(self) -> None:
         self.ready_pub.publish(NestReady(step=self.viewed_step + 1, pid=os.getpid()))

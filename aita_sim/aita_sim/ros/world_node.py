@@ -115,6 +115,10 @@ class WorldNode(Node):
         self.old_nest_pid: int | None = None
         # "down" | "up" | "respawned" while a nest transition runs; "nest" until the nest hears the step
         self.holding: str | None = None
+        # When the current hold began, and whether it was reported as slow (a stuck outage must
+        # say in the world's log what it waits for).
+        self.held_since: float | None = None
+        self.hold_reported = False
         self.control: queue.Queue[str] = queue.Queue()
         if self.uses_nest or self.faults.nest_down_at is not None:
             subscribe_sealed(self, NestReady, graph.NEST_READY, self._on_nest_ready, qos.LATCHED_READER, key,
@@ -174,6 +178,38 @@ class WorldNode(Node):
 
     def _hold(self) -> bool:
         """True while a nest outage's transition is still in progress."""
+        if self._holding():
+            now = time.perf_counter()
+            if self.held_since is None:
+                self.held_since = now
+            elif not self.hold_reported and now - self.held_since > self.exp.ros.step_timeout_s:
+                self.hold_reported = True
+                self.get_logger().warn(f"step {self.world.state.step}: held {now - self.held_since:.0f} s, "
+                                       f"{self._hold_reason()}")
+            return True
+        if self.hold_reported and self.held_since is not None:
+            # At the warning's level: the launcher's log level hides less, and the two go together.
+            self.get_logger().warn(f"step {self.world.state.step}: hold over after "
+                                   f"{time.perf_counter() - self.held_since:.1f} s")
+        self.held_since, self.hold_reported = None, False
+        return False
+
+    def _hold_reason(self) -> str:
+        """What the current hold waits for, in words (for the log)."""
+        if self.holding == "down":
+            return "waiting for the launcher to say the nest process is dead"
+        if self.holding == "up":
+            return "waiting for the launcher to say a new nest process runs"
+        if self.holding == "respawned":
+            missing = [name for name, ok in (("robots", len(self.robots_announced) == self.n),
+                                             ("radio", self.radio_ready or not self.talks),
+                                             ("recorder", self.recorder_ready)) if not ok]
+            return (f"waiting for the new nest's /nest/ready (nest pid {self.nest_pid}, the dead one's "
+                    f"{self.old_nest_pid}" + (f"; not ready: {', '.join(missing)}" if missing else "") + ")")
+        return f"waiting for the nest to hear step {self.world.state.step} (it last said {self.nest_next})"
+
+    def _holding(self) -> bool:
+        """One pass of the transition's state machine: True while it is not over."""
         if self.holding in ("down", "up"):
             try:
                 self.control.get_nowait()
