@@ -188,7 +188,7 @@ class WorldNode(Node):
                                        f"{self._hold_reason()}")
             return True
         if self.hold_reported and self.held_since is not None:
-            # At the warning's level: the launcher's log level hides less, and the two go together.
+            # A warning too: the launcher runs the nodes at --log-level warn, and the two lines pair.
             self.get_logger().warn(f"step {self.world.state.step}: hold over after "
                                    f"{time.perf_counter() - self.held_since:.1f} s")
         self.held_since, self.hold_reported = None, False
