@@ -7,7 +7,6 @@ import shutil
 import subprocess
 import sys
 import textwrap
-import time
 from pathlib import Path
 
 import pytest
@@ -122,12 +121,16 @@ NODE = textwrap.dedent("""
     rclpy.init()
     node = rclpy.create_node("containment_probe")
     pub = node.create_publisher(String, "probe", 10)
-    sub = node.create_subscription(String, "probe", lambda m: None, 10)
-    print("ready", flush=True)
+    heard = []
+    sub = node.create_subscription(String, "probe", heard.append, 10)
     end = time.monotonic() + float(sys.argv[1])
+    ready = False
     while time.monotonic() < end:
         pub.publish(String(data="x"))
         rclpy.spin_once(node, timeout_sec=0.1)
+        if heard and not ready:  # its own sample back: every transport it uses is open
+            print("ready", flush=True)
+            ready = True
     rclpy.shutdown()
 """)
 
@@ -167,7 +170,6 @@ def test_a_running_node_listens_on_loopback_only() -> None:
     process = subprocess.Popen([sys.executable, "-c", NODE, "3"], stdout=subprocess.PIPE, text=True)
     try:
         assert process.stdout is not None and process.stdout.readline().strip() == "ready"
-        time.sleep(0.5)
         bindings = _udp_bindings(process.pid)
     finally:
         process.wait(timeout=30)
