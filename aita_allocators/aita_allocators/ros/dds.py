@@ -168,7 +168,8 @@ def without_shared_memory(profile: str, peers_range: int | None = None) -> str:
     For a process that replaces one killed on this host (the respawned nest). Fast DDS 2.14
     gives the newcomer the dead process's shared-memory port, and when that port fails its
     health check it is removed and created anew while the live writers may keep the old segment
-    mapped and push into it, heard by nobody; over UDP a port is a socket, the kernel's to hand on.
+    mapped and push into it, heard by nobody. A UDP port is a socket, which the kernel frees with
+    the dead process.
     """
     ElementTree.register_namespace("", _PROFILES_NAMESPACE)
     root = ElementTree.fromstring(profile)
@@ -176,16 +177,18 @@ def without_shared_memory(profile: str, peers_range: int | None = None) -> str:
     shared: set[str] = set()
     for descriptors in root.iterfind(".//p:transport_descriptors", ns):
         for descriptor in list(descriptors):
-            kind = (descriptor.findtext("p:type", "", ns) or "").strip()
-            if kind == "SHM":
+            kind = descriptor.find("p:type", ns)
+            if kind is None:
+                continue
+            if (kind.text or "").strip() == "SHM":
                 shared.add((descriptor.findtext("p:transport_id", "", ns) or "").strip())
                 descriptors.remove(descriptor)
-            elif kind == "UDPv4" and peers_range is not None and descriptor.find("p:maxInitialPeersRange", ns) is None:
-                # Fast DDS wants it right after the type.
-                kind_element = descriptor.find("p:type", ns)
+            elif (kind.text or "").strip() == "UDPv4" and peers_range is not None \
+                    and descriptor.find("p:maxInitialPeersRange", ns) is None:
+                # Placed where the hosts profile has it, right after the type.
                 element = ElementTree.Element(f"{{{_PROFILES_NAMESPACE}}}maxInitialPeersRange")
-                element.text, element.tail = str(peers_range), kind_element.tail if kind_element is not None else None
-                descriptor.insert(list(descriptor).index(kind_element) + 1 if kind_element is not None else 0, element)
+                element.text, element.tail = str(peers_range), kind.tail
+                descriptor.insert(list(descriptor).index(kind) + 1, element)
     for transports in root.iterfind(".//p:userTransports", ns):
         for transport in list(transports):
             if (transport.text or "").strip() in shared:
