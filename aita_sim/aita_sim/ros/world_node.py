@@ -143,17 +143,19 @@ class WorldNode(Node):
 
     # -------------------------------------------------------------------- start-up and timeouts
 
-    def _graph_ready(self) -> bool:
+    def _graph_missing(self) -> list[str]:
+        """The parts of the node graph that have not announced themselves yet."""
         # Sealed announcements only: every robot (each robot process names its robots), the
         # radio (allocators that talk), the nest under CAITA (every robot's client found its
         # service) and the recorder. Endpoint counts would do for the run alone, but any
         # process on the domain can inflate them; and since the run's topics are transient
         # local, a reader that matched late still gets the first step from the history.
-        ok = len(self.robots_announced) == self.n
-        ok &= self.radio_ready or not self.talks
-        ok &= self.nest_pid is not None or not self.uses_nest
-        ok &= self.recorder_ready
-        return bool(ok)
+        parts = (("robots", len(self.robots_announced) == self.n), ("radio", self.radio_ready or not self.talks),
+                 ("nest", self.nest_pid is not None or not self.uses_nest), ("recorder", self.recorder_ready))
+        return [name for name, ok in parts if not ok]
+
+    def _graph_ready(self) -> bool:
+        return not self._graph_missing()
 
     def _read_control(self) -> None:
         for line in sys.stdin:
@@ -201,9 +203,7 @@ class WorldNode(Node):
         if self.holding == "up":
             return "waiting for the launcher to say a new nest process runs"
         if self.holding == "respawned":
-            missing = [name for name, ok in (("robots", len(self.robots_announced) == self.n),
-                                             ("radio", self.radio_ready or not self.talks),
-                                             ("recorder", self.recorder_ready)) if not ok]
+            missing = self._graph_missing()
             return (f"waiting for the new nest's /nest/ready (nest pid {self.nest_pid}, the dead one's "
                     f"{self.old_nest_pid}" + (f"; not ready: {', '.join(missing)}" if missing else "") + ")")
         return f"waiting for the nest to hear step {self.world.state.step} (it last said {self.nest_next})"

@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 
 from aita_allocators.algorithms import available
+from aita_tools.shm import shm_files
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
@@ -32,10 +33,6 @@ FRESH_ENV = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
 def aita(*args: str, timeout: float = 180) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "aita_tools.cli", *args], capture_output=True, text=True,
                           timeout=timeout, env=FRESH_ENV)
-
-
-def shm_files() -> set[str]:
-    return {f for f in os.listdir("/dev/shm") if "fastrtps" in f or "fastdds" in f}
 
 
 def left_behind(before: set[str]) -> set[str]:
