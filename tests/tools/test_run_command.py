@@ -88,8 +88,6 @@ def test_bench_prints_json_rows(tmp_path: Path) -> None:
     row = json.loads(result.stdout.splitlines()[0])
     assert {"engine", "robots", "allocator", "steps_per_s", "robot_steps_per_s"} <= set(row)
     assert row["engine"] == "inproc" and row["robots"] == 40 and row["robot_steps_per_s"] > 0
-    # The hypervisor's share of the machine meanwhile (this machine is Linux: /proc/stat is there).
-    assert 0.0 <= row["host_steal"] <= 1.0
     assert json.loads((tmp_path / "bench.json").read_text())["rows"][0]["robots"] == 40
 
 
@@ -100,7 +98,10 @@ def test_bench_gives_the_median_of_its_runs_and_lists_them(tmp_path: Path) -> No
     row = json.loads(result.stdout.splitlines()[0])
     runs = row["runs_steps_per_s"]
     assert len(runs) == 3 and row["steps_per_s"] == sorted(runs)[1]
-    # Each run's hypervisor share beside its speed, so a slow run can be matched to a slow host.
+    # The hypervisor's share of the machine meanwhile (this machine is Linux: /proc/stat is there;
+    # 50 steps can end within one clock tick, which measures nothing), and each run's beside its
+    # speed, so a slow run can be matched to a slow host.
+    assert 0.0 <= row["host_steal"] <= 1.0
     assert len(row["runs_host_steal"]) == 3 and all(0.0 <= s <= 1.0 for s in row["runs_host_steal"])
     assert row["robot_steps_per_s"] == pytest.approx(40 * row["steps_per_s"], rel=1e-3)
     bad = aita("bench", "--robots", "40", "--repeat", "0", "--out", str(tmp_path))
